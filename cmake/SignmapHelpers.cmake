@@ -51,8 +51,15 @@ function(signmap_cc_test)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 300)
   endif()
+  set(props TIMEOUT ${A_TIMEOUT})
+  if(A_LABELS)
+    list(APPEND props LABELS "${A_LABELS}")
+  endif()
+  if(A_ENV)
+    list(APPEND props ENVIRONMENT "${A_ENV}")
+  endif()
   gtest_discover_tests(${A_NAME}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
-    PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${A_LABELS}" ENVIRONMENT "${A_ENV}"
+    PROPERTIES ${props}
     DISCOVERY_TIMEOUT 60)
 endfunction()
