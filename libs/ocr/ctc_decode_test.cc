@@ -1,0 +1,159 @@
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "libs/ocr/ppocr_recognizer.h"
+
+namespace signmap::ocr {
+namespace {
+
+// Classes: 0 blank, 1..N the keys below, N+1 space.
+const std::vector<std::string> kKeys = {"R", "o", "m", "5", "1", "2", "0", "D", "r", ".", "a"};
+
+class CtcDecodeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto cs = MakePpocrCharset(kKeys);
+    ASSERT_TRUE(cs.ok());
+    charset_ = *cs;
+  }
+  int Class(const std::string& s) const {
+    if (s == " ") return charset_.space_class;
+    if (s.empty()) return 0;
+    for (size_t c = 1; c < charset_.symbols.size(); ++c) {
+      if (charset_.symbols[c] == s) return static_cast<int>(c);
+    }
+    ADD_FAILURE() << "no class " << s;
+    return 0;
+  }
+  // One step: `symbol` ("" = blank) gets `p`; `space_p` goes to the space
+  // class (unless the symbol is the space), the rest to the blank.
+  void Step(const std::string& symbol, float p = 0.9f, float space_p = 0.0f) {
+    std::vector<float> row(charset_.symbols.size(), 0.0f);
+    const int c = Class(symbol);
+    row[c] = p;
+    if (c != charset_.space_class) row[charset_.space_class] += space_p;
+    if (c != 0) row[0] += 1.0f - p - (c != charset_.space_class ? space_p : 0.0f);
+    rows_.push_back(row);
+  }
+  void Steps(const std::string& ascii) {  // '_' = blank step
+    for (char ch : ascii) Step(ch == '_' ? "" : std::string(1, ch));
+  }
+  RecognizedText Decode(bool digits_only = false, CtcDecodeOptions options = {}) {
+    cv::Mat m(static_cast<int>(rows_.size()), static_cast<int>(charset_.symbols.size()), CV_32FC1);
+    for (size_t t = 0; t < rows_.size(); ++t) {
+      for (size_t c = 0; c < rows_[t].size(); ++c) m.at<float>(t, c) = rows_[t][c];
+    }
+    auto r = CtcGreedyDecode(m, charset_, options, digits_only);
+    EXPECT_TRUE(r.ok()) << r.status();
+    return r.ok() ? *r : RecognizedText{};
+  }
+
+  CtcCharset charset_;
+  std::vector<std::vector<float>> rows_;
+};
+
+TEST_F(CtcDecodeTest, CharsetLayout) {
+  EXPECT_EQ(charset_.symbols.size(), kKeys.size() + 2);
+  EXPECT_EQ(charset_.symbols[0], "");
+  EXPECT_EQ(charset_.symbols.back(), " ");
+  EXPECT_EQ(charset_.digit_classes.size(), 4u);  // 5, 1, 2, 0
+  EXPECT_FALSE(MakePpocrCharset({}).ok());
+}
+
+TEST_F(CtcDecodeTest, CollapsesRunsAndKeepsBlankSeparatedRepeats) {
+  Steps("RR_oo_o_mm_");
+  const RecognizedText r = Decode();
+  EXPECT_EQ(r.text, "Room");
+  EXPECT_NEAR(r.confidence, 0.9f, 1e-5);
+}
+
+TEST_F(CtcDecodeTest, BlankStepWithSpaceProbabilityIsASpace) {
+  Steps("R_o_o_m");
+  Step("", 0.75f, 0.2f);  // the word gap sits on a blank step
+  Steps("_5_1_2__");
+  EXPECT_EQ(Decode().text, "Room 512");
+}
+
+TEST_F(CtcDecodeTest, WeakSpaceProbabilityIsNoSpace) {
+  Steps("R_o_o_m");
+  Step("", 0.9f, 0.05f);
+  Steps("5_1_2");
+  EXPECT_EQ(Decode().text, "Room512");
+}
+
+TEST_F(CtcDecodeTest, ExplicitSpacesCollapseAndAreTrimmed) {
+  Step(" ");
+  Steps("D_r_.");
+  Step(" ");
+  Step("", 0.5f, 0.4f);
+  Step(" ");
+  Steps("a");
+  Step(" ");
+  EXPECT_EQ(Decode().text, "Dr. a");
+}
+
+TEST_F(CtcDecodeTest, FixesZeroBetweenLettersAndOBetweenDigits) {
+  Steps("R_0_o_m_");
+  Step("", 0.7f, 0.3f);
+  Steps("5_o_2");
+  EXPECT_EQ(Decode().text, "Room 502");
+  CtcDecodeOptions raw;
+  raw.fix_zero_o_confusion = false;
+  EXPECT_EQ(Decode(false, raw).text, "R0om 5o2");
+}
+
+TEST_F(CtcDecodeTest, DigitsOnlyIgnoresLettersAndSpaces) {
+  Steps("R_o_o_m");
+  Step("", 0.6f, 0.4f);
+  Step(" ");
+  Steps("5_1_2");
+  EXPECT_EQ(Decode(/*digits_only=*/true).text, "512");
+}
+
+TEST_F(CtcDecodeTest, DigitsOnlyDropsWordsThatReadAsLetters) {
+  // The second "o" of "Room" is nearly a "0": still a letter word.
+  Steps("R_o_");
+  std::vector<float> row(charset_.symbols.size(), 0.0f);
+  row[Class("o")] = 0.6f;
+  row[Class("0")] = 0.39f;
+  row[0] = 0.01f;
+  rows_.push_back(row);
+  Steps("_m");
+  Step("", 0.7f, 0.3f);
+  Steps("5_1_2");
+  EXPECT_EQ(Decode(/*digits_only=*/true).text, "512");
+  rows_.clear();
+  Steps("R_0_o_m_");  // top-1 "R0om", fixed to "Room" before the digit test
+  Step("", 0.7f, 0.3f);
+  Steps("5_0_2");
+  EXPECT_EQ(Decode(/*digits_only=*/true).text, "502");
+}
+
+TEST_F(CtcDecodeTest, DigitsOnlyTakesAWeakDigitOverALetter) {
+  // "S"-like step: a letter would win the plain argmax, the digit is second.
+  std::vector<float> row(charset_.symbols.size(), 0.0f);
+  row[Class("a")] = 0.6f;
+  row[Class("5")] = 0.3f;
+  row[0] = 0.1f;
+  rows_.push_back(row);
+  Steps("_1_2");
+  const RecognizedText r = Decode(/*digits_only=*/true);
+  EXPECT_EQ(r.text, "512");
+  EXPECT_NEAR(r.confidence, (0.3f + 0.9f + 0.9f) / 3, 1e-5);
+}
+
+TEST_F(CtcDecodeTest, EmptyAndBadShapes) {
+  Steps("____");
+  const RecognizedText r = Decode();
+  EXPECT_EQ(r.text, "");
+  EXPECT_EQ(r.confidence, 0.0f);
+  EXPECT_FALSE(CtcGreedyDecode(cv::Mat(3, 4, CV_32FC1), charset_, {}, false).ok());
+  EXPECT_FALSE(CtcGreedyDecode(cv::Mat(3, 13, CV_8UC1), charset_, {}, false).ok());
+  CtcDecodeOptions bad;
+  bad.space_probability_threshold = 0.0f;
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
+}  // namespace
+}  // namespace signmap::ocr

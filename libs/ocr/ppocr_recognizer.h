@@ -1,0 +1,151 @@
+// PpocrRecognizer: the PP-OCRv4 CTC line recognizer run through OpenCV dnn,
+// with signmap's own greedy CTC decode.
+//
+// A line crop is resized to height 48 (aspect ratio kept) and padded with
+// grey 127 on the right to the width of one of the fixed-width networks
+// (ppocr_rec_v4_w<W>.onnx, OpenCV 4.6 cannot run the recognizer with a
+// dynamic width); the smallest network at least as wide as the resized crop
+// is used, and crops wider than the widest network are squeezed into it. The
+// network outputs, per 8-pixel column, a probability for each of 6625
+// classes: 0 = CTC blank, 1..6623 = lines of ppocr_keys_v1.txt, 6624 = space.
+//
+// The stock greedy decode drops word gaps ("Room512") and confuses 0/o
+// (shared/notes/ocr-models.md); CtcGreedyDecode below fixes both.
+//
+// Cost on one core (ocr_dnn_bench, 2.1 GHz): ~28 / ~55 / ~100 ms per crop
+// for the 160 / 320 / 640 networks; loading all three with warm-up ~0.45 s.
+// Create once per worker. OpenCV dnn uses cv::getNumThreads() threads (set
+// in main.cc).
+#pragma once
+
+#include <memory>
+#include <opencv2/core/mat.hpp>
+#include <opencv2/dnn.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "libs/ocr/text_recognizer.h"
+#include "libs/ocr/text_types.h"
+
+namespace signmap::ocr {
+
+// The output classes of a CTC recognizer.
+struct CtcCharset {
+  // symbols[c] is the UTF-8 text of class c; symbols[0] (the blank) is "".
+  std::vector<std::string> symbols;
+  int blank_class = 0;
+  int space_class = -1;            // -1 when the charset has no space
+  std::vector<int> digit_classes;  // the classes of "0".."9" that exist
+};
+
+// Builds the PP-OCR charset: blank, then `keys` (one symbol per line of
+// ppocr_keys_v1.txt), then a space. Errors: INVALID_ARGUMENT for empty keys.
+absl::StatusOr<CtcCharset> MakePpocrCharset(std::vector<std::string> keys);
+
+// Reads ppocr_keys_v1.txt (one UTF-8 symbol per line) into a charset.
+// Errors: NOT_FOUND (with the set-up hint) or INVALID_ARGUMENT for a file
+// that is empty.
+absl::StatusOr<CtcCharset> LoadPpocrCharset(const std::string& keys_path);
+
+struct CtcDecodeOptions {
+  // A blank step whose space probability exceeds this emits a space (once
+  // per gap): PP-OCR often puts the word gap on blank steps, where a plain
+  // argmax loses it.
+  float space_probability_threshold = 0.1f;  // (0, 1]
+  // Replace a "0" between two letters by "o" ("O" between capitals) and an
+  // "o"/"O" between two digits by "0" (ASCII only).
+  bool fix_zero_o_confusion = true;
+  // Digits-only mode: inside a word that holds a digit, a step whose best
+  // digit is below this probability emits nothing (it is punctuation, not a
+  // weak digit).
+  float digit_min_probability = 0.05f;  // [0, 1]
+
+  absl::Status Validate() const;
+};
+
+// Greedy CTC decode with the rules above.
+//   probabilities: T x C, CV_32FC1, one row of class probabilities per step;
+//                  C == charset.symbols.size().
+//   digits_only:   the line is first decoded normally and split into words;
+//                  words without a digit (after the 0/o fix) are dropped, the
+//                  others are decoded again over their steps with the argmax
+//                  restricted to the blank and the digits ("Room 512" ->
+//                  "512", "S12" -> "512"); the digits are concatenated
+//                  without spaces.
+// Runs of the same class collapse to one symbol unless a blank separates
+// them. Leading/trailing spaces are trimmed, inner runs collapse to one.
+// confidence = mean over emitted symbols of the maximum probability of their
+// run, spaces inferred from blank steps excluded (0 for an empty text).
+// Errors: INVALID_ARGUMENT on a shape mismatch or bad options.
+absl::StatusOr<RecognizedText> CtcGreedyDecode(const cv::Mat& probabilities,
+                                               const CtcCharset& charset,
+                                               const CtcDecodeOptions& options, bool digits_only);
+
+struct PpocrRecognizerOptions {
+  // Widths of the networks to load (files ppocr_rec_v4_w<W>.onnx, converted
+  // by fetch_models.sh); each a multiple of 8. More widths cost memory and
+  // load time (~12 MB, ~0.15 s each) and save inference time on short lines;
+  // a crop resized to 48 px height is rarely wider than 640 (13:1).
+  std::vector<int> model_widths_px = {160, 320, 640};
+  CtcDecodeOptions decode;
+  // Crops with a side longer than this are rejected (INVALID_ARGUMENT).
+  int max_crop_side_px = 4096;  // > 0
+  // Run each network once in Create() so that the first request does not pay
+  // OpenCV's lazy initialisation.
+  bool warm_up = true;
+
+  absl::Status Validate() const;
+};
+
+// Thread safety: Recognize() may be called from several threads; calls that
+// use the same network width are serialized on that network's mutex. For
+// parallel recognition, create one PpocrRecognizer per worker thread.
+class PpocrRecognizer final : public TextRecognizer {
+ public:
+  // Network input height in pixels.
+  static constexpr int kInputHeightPx = 48;
+
+  // Loads the keys and one network per configured width from `model_dir`
+  // (usually ResolveModelDir()).
+  // Errors: NOT_FOUND naming every missing file (with a hint to run
+  // scripts/setup.sh); FAILED_PRECONDITION when OpenCV cannot load or run a
+  // network or its class count does not match the keys; INVALID_ARGUMENT
+  // for bad options.
+  static absl::StatusOr<std::unique_ptr<PpocrRecognizer>> Create(
+      const std::string& model_dir, const PpocrRecognizerOptions& options = {});
+
+  absl::StatusOr<RecognizedText> Recognize(const cv::Mat& line_crop_bgr,
+                                           const RecognizeOptions& options) const override;
+  std::string_view name() const override { return "ppocr_v4_ctc"; }
+
+  // The class probabilities of one crop (T x C, CV_32FC1) — for tools that
+  // decode differently or analyse confidences.
+  absl::StatusOr<cv::Mat> ClassProbabilities(const cv::Mat& line_crop_bgr) const;
+
+  const CtcCharset& charset() const { return charset_; }
+  const PpocrRecognizerOptions& options() const { return options_; }
+
+ private:
+  struct WidthNet {
+    int width_px = 0;
+    mutable absl::Mutex mutex;
+    mutable cv::dnn::Net net ABSL_GUARDED_BY(mutex);
+  };
+
+  PpocrRecognizer(CtcCharset charset, std::vector<std::unique_ptr<WidthNet>> nets,
+                  const PpocrRecognizerOptions& options);
+
+  // Runs `net` on a 48 x net.width_px BGR canvas; returns T x C probabilities.
+  absl::StatusOr<cv::Mat> RunNet(const WidthNet& net, const cv::Mat& canvas_bgr) const;
+
+  const PpocrRecognizerOptions options_;
+  const CtcCharset charset_;
+  const std::vector<std::unique_ptr<WidthNet>> nets_;  // ascending width
+};
+
+}  // namespace signmap::ocr
