@@ -53,3 +53,6 @@ add_library(signmap::proto_grpc_health ALIAS signmap_proto_grpc_health)
 add_test(NAME buf_lint
   COMMAND ${PROJECT_SOURCE_DIR}/node_modules/.bin/buf lint
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+
+# signmap.v1.MapService and the shared geometry messages (services/map).
+signmap_proto_library(NAME map PROTOS signmap/v1/map_service.proto signmap/v1/geometry.proto)

@@ -1,0 +1,138 @@
+// SqliteMapStore: the MapStore conformance suite plus what is specific to
+// SQLite (pragmas, reopening, integrity check, schema versions).
+#include "libs/semantic_map/sqlite_map_store.h"
+
+#include <sqlite3.h>
+
+#include <fstream>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "libs/semantic_map/map_store_conformance.h"
+
+namespace signmap::semantic_map {
+namespace {
+
+using testing::MapStoreConformanceTest;
+using testing::MapStoreFactory;
+
+INSTANTIATE_TEST_SUITE_P(
+    Engines, MapStoreConformanceTest,
+    ::testing::Values(
+        MapStoreFactory{"SqliteFile",
+                        [](const std::string& dir) -> absl::StatusOr<std::unique_ptr<MapStore>> {
+                          auto store = SqliteMapStore::Open({dir + "/map.db"});
+                          if (!store.ok()) return store.status();
+                          return std::unique_ptr<MapStore>(std::move(*store));
+                        }},
+        MapStoreFactory{"SqliteMemory",
+                        [](const std::string&) -> absl::StatusOr<std::unique_ptr<MapStore>> {
+                          auto store = SqliteMapStore::Open({":memory:"});
+                          if (!store.ok()) return store.status();
+                          return std::unique_ptr<MapStore>(std::move(*store));
+                        }}),
+    [](const ::testing::TestParamInfo<MapStoreFactory>& info) { return info.param.name; });
+
+// A second connection reading the file as another process would.
+std::string Pragma(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr);
+  sqlite3_stmt* stmt = nullptr;
+  std::string out;
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr) == SQLITE_OK &&
+      sqlite3_step(stmt) == SQLITE_ROW) {
+    out = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
+  }
+  sqlite3_finalize(stmt);
+  sqlite3_close(db);
+  return out;
+}
+
+class SqliteMapStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::MakeTempDir();
+    path_ = dir_ + "/map.db";
+  }
+  void TearDown() override { testing::RemoveTree(dir_); }
+
+  std::string dir_;
+  std::string path_;
+};
+
+TEST_F(SqliteMapStoreTest, UsesWalAndKeepsDataAcrossReopen) {
+  const absl::Time t0 = absl::FromUnixSeconds(1'700'000'000);
+  {
+    auto store = SqliteMapStore::Open({path_});
+    ASSERT_TRUE(store.ok()) << store.status();
+    MapInfo map;
+    map.map_id = "office";
+    ASSERT_TRUE((*store)->CreateMap(map, t0).ok());
+    TextObservation o;
+    o.text = "Room 512";
+    ASSERT_TRUE((*store)->AddTextObservations("office", {"r1", 1}, {o}, nullptr, t0).ok());
+    EXPECT_EQ(*(*store)->IntegrityCheck(), "ok");
+  }
+  EXPECT_EQ(Pragma(path_, "PRAGMA journal_mode"), "wal");  // persistent in the file
+  EXPECT_EQ(Pragma(path_, "SELECT version FROM schema_version"),
+            std::to_string(SqliteMapStore::SchemaVersion()));
+  auto store = SqliteMapStore::Open({path_});
+  ASSERT_TRUE(store.ok()) << store.status();
+  absl::StatusOr<Page<TextObservation>> page = (*store)->ListTextObservations("office", {10, ""});
+  ASSERT_TRUE(page.ok());
+  ASSERT_EQ(page->items.size(), 1u);
+  EXPECT_EQ(page->items[0].text, "Room 512");
+  TextObservation o;
+  o.text = "Room 512";
+  EXPECT_TRUE((*store)->AddTextObservations("office", {"r1", 1}, {o}, nullptr, t0)->replayed);
+}
+
+TEST_F(SqliteMapStoreTest, GarbageFileIsFailedPrecondition) {
+  std::ofstream(path_) << std::string(8192, 'x');
+  const absl::Status status = SqliteMapStore::Open({path_}).status();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition) << status;
+}
+
+TEST_F(SqliteMapStoreTest, CorruptPagesAreFailedPrecondition) {
+  const absl::Time t0 = absl::FromUnixSeconds(1'700'000'000);
+  {
+    auto store = SqliteMapStore::Open({path_});
+    ASSERT_TRUE(store.ok());
+    MapInfo map;
+    map.map_id = "office";
+    ASSERT_TRUE((*store)->CreateMap(map, t0).ok());
+    std::vector<TextObservation> batch(2000);
+    for (size_t i = 0; i < batch.size(); ++i) batch[i].text = "Observation " + std::to_string(i);
+    ASSERT_TRUE((*store)->AddTextObservations("office", {}, batch, nullptr, t0).ok());
+  }
+  ASSERT_EQ(Pragma(path_, "PRAGMA wal_checkpoint(TRUNCATE)"), "0");
+  // Overwrite the middle of the file (b-tree pages of the observations),
+  // leaving the header intact.
+  std::fstream file(path_, std::ios::in | std::ios::out | std::ios::binary);
+  file.seekp(0, std::ios::end);
+  const std::streamoff size = file.tellp();
+  ASSERT_GT(size, 16 * 4096);
+  file.seekp(size / 2);
+  const std::string junk(3 * 4096, '\x5a');
+  file.write(junk.data(), junk.size());
+  file.close();
+  const absl::Status status = SqliteMapStore::Open({path_}).status();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition) << status;
+}
+
+TEST_F(SqliteMapStoreTest, NewerSchemaIsRefused) {
+  ASSERT_TRUE(SqliteMapStore::Open({path_}).ok());
+  Pragma(path_, "UPDATE schema_version SET version = 999");
+  const absl::Status status = SqliteMapStore::Open({path_}).status();
+  EXPECT_EQ(status.code(), absl::StatusCode::kFailedPrecondition) << status;
+  EXPECT_THAT(std::string(status.message()), ::testing::HasSubstr("999"));
+}
+
+TEST_F(SqliteMapStoreTest, MissingDirectoryIsFailedPrecondition) {
+  EXPECT_EQ(SqliteMapStore::Open({dir_ + "/no/such/dir/map.db"}).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(SqliteMapStore::Open({""}).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace signmap::semantic_map

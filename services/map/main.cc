@@ -1,0 +1,119 @@
+// signmap-map-service — serves signmap.v1.MapService over a SQLite file.
+//
+//   signmap-map-service --db_path /var/lib/signmap/map.db --listen_address 0.0.0.0:50053
+//
+// Every flag has an environment mirror (SIGNMAP_DB_PATH, SIGNMAP_LISTEN_ADDRESS,
+// …; see --help). SIGTERM/SIGINT shut down gracefully. Exit codes: 0 after a
+// clean shutdown, 1 for bad flags, 2 when the database cannot be opened
+// (including a failed integrity check), 3 when the server cannot start.
+#include <signal.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "absl/strings/str_cat.h"
+#include "libs/semantic_map/semantic_map.h"
+#include "libs/semantic_map/sqlite_map_store.h"
+#include "services/map/map_service.h"
+#include "services/runtime/flags.h"
+#include "services/runtime/json_logger.h"
+#include "services/runtime/server_options.h"
+#include "services/runtime/service_host.h"
+#include "services/runtime/signal_watcher.h"
+
+namespace {
+
+// Writes the bound port to `path` atomically (temp file + rename), so a
+// supervisor or test using port 0 can find it.
+bool WritePortFile(const std::string& path, int port) {
+  const std::string tmp = path + ".tmp";
+  FILE* f = std::fopen(tmp.c_str(), "w");
+  if (f == nullptr) return false;
+  const bool ok = std::fprintf(f, "%d\n", port) > 0 && std::fclose(f) == 0;
+  return ok && std::rename(tmp.c_str(), path.c_str()) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace rt = signmap::runtime;
+  namespace sm = signmap::semantic_map;
+
+  rt::ServerOptions server;
+  server.listen_address = "0.0.0.0:50053";
+  sm::SqliteMapStoreOptions store_options;
+  store_options.path = "signmap-map.db";
+  sm::SemanticMapOptions map_options;
+  std::string port_file;
+
+  rt::FlagSet flags("signmap-map-service",
+                    "The semantic map: text landmarks, search, topology, grids (SQLite).");
+  rt::RegisterServerFlags(&flags, &server);
+  flags.AddString("db_path", &store_options.path, "SQLite database file (created if missing).");
+  flags.AddBool("check_integrity", &store_options.check_integrity,
+                "Run PRAGMA integrity_check at start; refuse a corrupt file.");
+  flags.AddInt("max_batch_size", &map_options.max_batch_size, "Most items per batch write.");
+  flags.AddDouble("merge_radius_m", &map_options.merge.radius_m,
+                  "Observations closer than this may merge [m] (paper 001: 0.5).");
+  flags.AddInt("merge_min_score", &map_options.merge.min_score,
+               "Least alignment score for a merge (paper 001: 4).");
+  flags.AddInt("merge_end_gap_score", &map_options.merge.alignment.end_gap_score,
+               "Score per end-gap character: 0 = paper 001's text (partial reads merge), "
+               "-2 = its footnote 5.");
+  flags.AddString("port_file", &port_file, "If set, the bound gRPC port is written here.");
+  const absl::Status parsed = flags.Parse(argc, argv);
+  if (flags.help_requested()) {
+    std::cout << flags.Usage();
+    return 0;
+  }
+  if (!parsed.ok()) {
+    std::cerr << "signmap-map-service: " << parsed.message() << "\n";
+    return 1;
+  }
+
+  rt::JsonLogger log("map");
+  if (absl::Status s = map_options.Validate(); !s.ok()) {
+    log.Error("invalid options", {{"error", std::string(s.message())}});
+    return 1;
+  }
+  absl::StatusOr<std::unique_ptr<sm::SqliteMapStore>> store =
+      sm::SqliteMapStore::Open(store_options);
+  if (!store.ok()) {
+    log.Error("cannot open the database",
+              {{"db_path", store_options.path}, {"error", store.status().ToString()}});
+    return 2;
+  }
+  absl::StatusOr<std::unique_ptr<sm::SemanticMap>> map =
+      sm::SemanticMap::Create(store->get(), map_options);
+  if (!map.ok()) {
+    log.Error("invalid options", {{"error", map.status().ToString()}});
+    return 1;
+  }
+  signmap::map_service::MapServiceImpl service(map->get());
+
+  rt::ServiceHost host(server, &log);
+  host.AddService(&service, signmap::v1::MapService::service_full_name());
+  if (absl::Status s = host.Start(); !s.ok()) {
+    log.Error("cannot start", {{"error", s.ToString()}});
+    return 3;
+  }
+  log.Info("map database open",
+           {{"db_path", store_options.path},
+            {"schema_version", absl::StrCat(sm::SqliteMapStore::SchemaVersion())},
+            {"port", absl::StrCat(host.port())}});
+  if (!port_file.empty() && !WritePortFile(port_file, host.port())) {
+    log.Error("cannot write the port file", {{"port_file", port_file}});
+    host.Shutdown();
+    return 3;
+  }
+  absl::StatusOr<std::unique_ptr<rt::SignalWatcher>> watcher =
+      rt::SignalWatcher::Start({SIGTERM, SIGINT}, [&host](int) { host.Shutdown(); });
+  if (!watcher.ok()) {
+    log.Error("cannot watch signals", {{"error", watcher.status().ToString()}});
+    host.Shutdown();
+    return 3;
+  }
+  host.Wait();
+  return 0;
+}

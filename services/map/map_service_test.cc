@@ -1,0 +1,325 @@
+// MapService in-process on a ServiceHost (OS-chosen port), called through a
+// real channel: merging through the API, search with misreads, pagination,
+// idempotency, occupancy grids, topology and bad input statuses.
+#include "services/map/map_service.h"
+
+#include <chrono>
+
+#include "absl/strings/str_cat.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "libs/semantic_map/sqlite_map_store.h"
+#include "libs/semantic_map/test_util.h"
+#include "services/runtime/service_host.h"
+
+namespace signmap::map_service {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+v1::TextObservation Read(const std::string& text, double x, double y = 1.0) {
+  v1::TextObservation o;
+  o.set_text(text);
+  o.set_confidence(0.9);
+  o.mutable_position()->set_x_m(x);
+  o.mutable_position()->set_y_m(y);
+  o.mutable_position()->set_z_m(1.5);
+  o.mutable_normal()->set_y(-1.0);
+  return o;
+}
+
+class MapServiceTest : public ::testing::Test {
+ protected:
+  MapServiceTest() : log_("map_test", runtime::LogLevel::kWarn, [](const std::string&) {}) {}
+
+  void SetUp() override {
+    dir_ = semantic_map::testing::MakeTempDir();
+    auto store = semantic_map::SqliteMapStore::Open({dir_ + "/map.db"});
+    ASSERT_TRUE(store.ok()) << store.status();
+    store_ = std::move(*store);
+    auto map = semantic_map::SemanticMap::Create(store_.get(), {});
+    ASSERT_TRUE(map.ok());
+    map_ = std::move(*map);
+    service_ = std::make_unique<MapServiceImpl>(map_.get());
+    runtime::ServerOptions options;
+    options.listen_address = "127.0.0.1:0";
+    host_ = std::make_unique<runtime::ServiceHost>(options, &log_);
+    host_->AddService(service_.get(), v1::MapService::service_full_name());
+    ASSERT_TRUE(host_->Start().ok());
+    stub_ = v1::MapService::NewStub(grpc::CreateChannel(absl::StrCat("127.0.0.1:", host_->port()),
+                                                        grpc::InsecureChannelCredentials()));
+    v1::CreateMapRequest create;
+    create.set_map_id("office");
+    create.mutable_map()->set_display_name("Office, 2nd floor");
+    v1::CreateMapResponse created;
+    ASSERT_TRUE(Call(&v1::MapService::Stub::CreateMap, create, &created).ok());
+    EXPECT_EQ(created.map().name(), "maps/office");
+  }
+
+  void TearDown() override {
+    host_->Shutdown();
+    host_.reset();
+    semantic_map::testing::RemoveTree(dir_);
+  }
+
+  template <typename Method, typename Request, typename Response>
+  grpc::Status Call(Method method, const Request& request, Response* response) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    return ((*stub_).*method)(&context, request, response);
+  }
+
+  grpc::Status Add(const std::vector<v1::TextObservation>& reads,
+                   const std::string& request_id = "",
+                   v1::BatchCreateTextObservationsResponse* response = nullptr) {
+    v1::BatchCreateTextObservationsRequest request;
+    request.set_parent("maps/office");
+    request.set_request_id(request_id);
+    for (const auto& r : reads) *request.add_observations() = r;
+    v1::BatchCreateTextObservationsResponse ignored;
+    return Call(&v1::MapService::Stub::BatchCreateTextObservations, request,
+                response != nullptr ? response : &ignored);
+  }
+
+  std::vector<v1::TextLandmark> Landmarks() {
+    v1::ListTextLandmarksRequest request;
+    request.set_parent("maps/office");
+    request.set_page_size(1000);
+    v1::ListTextLandmarksResponse response;
+    EXPECT_TRUE(Call(&v1::MapService::Stub::ListTextLandmarks, request, &response).ok());
+    return {response.text_landmarks().begin(), response.text_landmarks().end()};
+  }
+
+  std::vector<v1::PlaceMatch> Search(const std::string& query) {
+    v1::SearchPlacesRequest request;
+    request.set_parent("maps/office");
+    request.set_query(query);
+    v1::SearchPlacesResponse response;
+    const grpc::Status status = Call(&v1::MapService::Stub::SearchPlaces, request, &response);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return {response.matches().begin(), response.matches().end()};
+  }
+
+  runtime::JsonLogger log_;
+  std::string dir_;
+  std::unique_ptr<semantic_map::SqliteMapStore> store_;
+  std::unique_ptr<semantic_map::SemanticMap> map_;
+  std::unique_ptr<MapServiceImpl> service_;
+  std::unique_ptr<runtime::ServiceHost> host_;
+  std::unique_ptr<v1::MapService::Stub> stub_;
+};
+
+TEST_F(MapServiceTest, PartialReadsAtOnePlaceBecomeJohnSmith) {
+  v1::BatchCreateTextObservationsResponse response;
+  ASSERT_TRUE(Add({Read("John Sn", 3.0)}).ok());
+  ASSERT_TRUE(Add({Read("in Smith", 3.1)}, "", &response).ok());
+  ASSERT_EQ(response.landmarks_size(), 1);
+  EXPECT_EQ(response.landmarks(0).text(), "John Smith");
+  EXPECT_EQ(response.landmarks(0).kind(), v1::LANDMARK_KIND_NAME);
+  const auto landmarks = Landmarks();
+  ASSERT_EQ(landmarks.size(), 1u);
+  EXPECT_EQ(landmarks[0].text(), "John Smith");
+  EXPECT_EQ(landmarks[0].observation_count(), 2);
+  EXPECT_THAT(landmarks[0].name(), HasSubstr("maps/office/textLandmarks/"));
+}
+
+TEST_F(MapServiceTest, DuplicatesMergeAndDistantReadsStaySeparate) {
+  ASSERT_TRUE(Add({Read("512", 1.0), Read("512", 1.2), Read("512", 6.0)}).ok());
+  const auto landmarks = Landmarks();
+  ASSERT_EQ(landmarks.size(), 2u);
+  EXPECT_EQ(landmarks[0].observation_count(), 2);
+  EXPECT_EQ(landmarks[0].kind(), v1::LANDMARK_KIND_ROOM_NUMBER);
+  EXPECT_NEAR(landmarks[0].position().x_m(), 1.1, 1e-9);
+  EXPECT_EQ(landmarks[1].observation_count(), 1);
+  v1::RemergeLandmarksRequest remerge;
+  remerge.set_parent("maps/office");
+  v1::RemergeLandmarksResponse remerged;
+  ASSERT_TRUE(Call(&v1::MapService::Stub::RemergeLandmarks, remerge, &remerged).ok());
+  EXPECT_EQ(remerged.text_landmarks_size(), 2);
+}
+
+TEST_F(MapServiceTest, SearchToleratesSubstringsAndMisreads) {
+  ASSERT_TRUE(Add({Read("Dr. John Smith", 1.0), Read("512", 5.0), Read("502", 9.0),
+                   Read("522", 13.0), Read("Anna Weber", 17.0)})
+                  .ok());
+  auto smith = Search("smith");
+  ASSERT_FALSE(smith.empty());
+  EXPECT_EQ(smith[0].landmark().text(), "Dr. John Smith");
+  EXPECT_DOUBLE_EQ(smith[0].normalized_score(), 1.0);
+  auto room = Search("room 5l2");
+  ASSERT_FALSE(room.empty());
+  EXPECT_EQ(room[0].landmark().text(), "512");
+  EXPECT_GT(room[0].score(), room.size() > 1 ? room[1].score() : 0);
+}
+
+TEST_F(MapServiceTest, ListsPaginateWithTokens) {
+  std::vector<v1::TextObservation> reads;
+  for (int i = 0; i < 7; ++i) reads.push_back(Read(absl::StrCat(100 + i), 2.0 * i));
+  ASSERT_TRUE(Add(reads).ok());
+  v1::ListTextLandmarksRequest request;
+  request.set_parent("maps/office");
+  request.set_page_size(3);
+  std::vector<std::string> texts;
+  std::vector<int> sizes;
+  while (true) {
+    v1::ListTextLandmarksResponse response;
+    ASSERT_TRUE(Call(&v1::MapService::Stub::ListTextLandmarks, request, &response).ok());
+    sizes.push_back(response.text_landmarks_size());
+    for (const auto& l : response.text_landmarks()) texts.push_back(l.text());
+    if (response.next_page_token().empty()) break;
+    request.set_page_token(response.next_page_token());
+  }
+  EXPECT_THAT(sizes, ElementsAre(3, 3, 1));
+  EXPECT_THAT(texts, ElementsAre("100", "101", "102", "103", "104", "105", "106"));
+  request.set_page_token("not-a-token");
+  v1::ListTextLandmarksResponse response;
+  EXPECT_EQ(Call(&v1::MapService::Stub::ListTextLandmarks, request, &response).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+
+  v1::CreateMapRequest create;
+  create.set_map_id("hotel");
+  v1::CreateMapResponse created;
+  ASSERT_TRUE(Call(&v1::MapService::Stub::CreateMap, create, &created).ok());
+  v1::ListMapsRequest list;
+  list.set_page_size(1);
+  v1::ListMapsResponse maps;
+  ASSERT_TRUE(Call(&v1::MapService::Stub::ListMaps, list, &maps).ok());
+  ASSERT_EQ(maps.maps_size(), 1);
+  EXPECT_EQ(maps.maps(0).name(), "maps/hotel");
+  list.set_page_token(maps.next_page_token());
+  ASSERT_TRUE(Call(&v1::MapService::Stub::ListMaps, list, &maps).ok());
+  EXPECT_EQ(maps.maps(0).name(), "maps/office");
+  EXPECT_EQ(maps.maps(0).text_observation_count(), 7);
+  EXPECT_TRUE(maps.next_page_token().empty());
+}
+
+TEST_F(MapServiceTest, SameRequestIdIsStoredOnce) {
+  v1::BatchCreateTextObservationsResponse first, second;
+  ASSERT_TRUE(Add({Read("512", 1.0), Read("Anna Weber", 4.0)}, "robot-7/batch-1", &first).ok());
+  ASSERT_TRUE(Add({Read("512", 1.0), Read("Anna Weber", 4.0)}, "robot-7/batch-1", &second).ok());
+  EXPECT_FALSE(first.replayed());
+  EXPECT_TRUE(second.replayed());
+  EXPECT_EQ(first.observations(0).name(), second.observations(0).name());
+  v1::GetMapRequest get;
+  get.set_name("maps/office");
+  v1::GetMapResponse map;
+  ASSERT_TRUE(Call(&v1::MapService::Stub::GetMap, get, &map).ok());
+  EXPECT_EQ(map.map().text_observation_count(), 2);
+  EXPECT_EQ(Landmarks()[0].observation_count(), 1);
+  EXPECT_EQ(Add({Read("513", 1.0)}, "robot-7/batch-1").error_code(),
+            grpc::StatusCode::FAILED_PRECONDITION);
+}
+
+TEST_F(MapServiceTest, BadInputGetsTheRightStatus) {
+  auto nan = Read("512", 0.0);
+  nan.mutable_position()->set_x_m(std::nan(""));
+  grpc::Status s = Add({Read("1", 0), Read("2", 0), Read("3", 0), nan});
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(s.error_message(), "observations[3].position.x_m: not finite");
+  s = Add({Read("", 0)});
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(s.error_message(), "observations[0].text: empty");
+  auto no_position = Read("512", 0);
+  no_position.clear_position();
+  EXPECT_EQ(Add({no_position}).error_message(), "observations[0].position: required");
+  auto confident = Read("512", 0);
+  confident.set_confidence(1.5);
+  EXPECT_THAT(Add({confident}).error_message(), HasSubstr("observations[0].confidence"));
+  EXPECT_THAT(Add(std::vector<v1::TextObservation>(10001, Read("x", 0))).error_message(),
+              HasSubstr("10001 items exceed the limit of 10000"));
+  EXPECT_EQ(Add({}).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+
+  v1::BatchCreateTextObservationsRequest unknown;
+  unknown.set_parent("maps/nowhere");
+  *unknown.add_observations() = Read("512", 0);
+  v1::BatchCreateTextObservationsResponse response;
+  EXPECT_EQ(
+      Call(&v1::MapService::Stub::BatchCreateTextObservations, unknown, &response).error_code(),
+      grpc::StatusCode::NOT_FOUND);
+  unknown.set_parent("buildings/x");
+  EXPECT_EQ(
+      Call(&v1::MapService::Stub::BatchCreateTextObservations, unknown, &response).error_code(),
+      grpc::StatusCode::INVALID_ARGUMENT);
+  v1::CreateMapRequest dup;
+  dup.set_map_id("office");
+  v1::CreateMapResponse created;
+  EXPECT_EQ(Call(&v1::MapService::Stub::CreateMap, dup, &created).error_code(),
+            grpc::StatusCode::ALREADY_EXISTS);
+  dup.set_map_id("Bad Id");
+  EXPECT_EQ(Call(&v1::MapService::Stub::CreateMap, dup, &created).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  v1::SearchPlacesRequest empty_query;
+  empty_query.set_parent("maps/office");
+  v1::SearchPlacesResponse matches;
+  EXPECT_EQ(Call(&v1::MapService::Stub::SearchPlaces, empty_query, &matches).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  v1::GetMapRequest get;
+  get.set_name("maps/nowhere");
+  v1::GetMapResponse map;
+  EXPECT_EQ(Call(&v1::MapService::Stub::GetMap, get, &map).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+  EXPECT_TRUE(Landmarks().empty());
+}
+
+TEST_F(MapServiceTest, OccupancyGridRoundTripsWithVersions) {
+  v1::PutOccupancyGridRequest put;
+  put.set_parent("maps/office");
+  put.mutable_grid()->set_width(2);
+  put.mutable_grid()->set_height(2);
+  put.mutable_grid()->set_resolution_m(0.05);
+  put.mutable_grid()->set_cells(std::string("\xff\x00\x64\x32", 4));
+  v1::PutOccupancyGridResponse stored;
+  ASSERT_TRUE(Call(&v1::MapService::Stub::PutOccupancyGrid, put, &stored).ok());
+  EXPECT_EQ(stored.version(), 1);
+  v1::GetOccupancyGridRequest get;
+  get.set_parent("maps/office");
+  v1::GetOccupancyGridResponse got;
+  ASSERT_TRUE(Call(&v1::MapService::Stub::GetOccupancyGrid, get, &got).ok());
+  EXPECT_EQ(got.grid().cells(), std::string("\xff\x00\x64\x32", 4));
+  EXPECT_EQ(got.grid().version(), 1);
+  put.mutable_grid()->set_cells(std::string("\x65\x00\x00\x00", 4));  // 101: not a valid cell
+  grpc::Status s = Call(&v1::MapService::Stub::PutOccupancyGrid, put, &stored);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("grid.cells[0]"));
+}
+
+TEST_F(MapServiceTest, BuildsAChainGraphForAStraightCorridor) {
+  v1::BatchCreateKeyframesRequest keyframes;
+  keyframes.set_parent("maps/office");
+  for (int i = 0; i <= 40; ++i) {
+    v1::Keyframe* k = keyframes.add_keyframes();
+    k->set_keyframe_id(i + 1);
+    k->mutable_stamp()->set_seconds(1000 + i);
+    k->mutable_pose()->mutable_position()->set_x_m(0.25 * i);
+  }
+  v1::BatchCreateKeyframesResponse stored;
+  ASSERT_TRUE(Call(&v1::MapService::Stub::BatchCreateKeyframes, keyframes, &stored).ok());
+  EXPECT_EQ(stored.keyframe_names(0), "maps/office/keyframes/1");
+  ASSERT_TRUE(Add({Read("510", 2.0, 0.9), Read("512", 5.0, -0.9), Read("514", 8.0, 0.9)}).ok());
+  v1::BuildTopologicalGraphRequest build;
+  build.set_parent("maps/office");
+  v1::BuildTopologicalGraphResponse built;
+  ASSERT_TRUE(Call(&v1::MapService::Stub::BuildTopologicalGraph, build, &built).ok());
+  EXPECT_EQ(built.graph().nodes_size(), 5);
+  ASSERT_EQ(built.graph().edges_size(), 4);
+  double total = 0;
+  for (const auto& e : built.graph().edges()) total += e.length_m();
+  EXPECT_NEAR(total, 10.0, 1e-9);
+  v1::GetTopologicalGraphRequest get;
+  get.set_parent("maps/office");
+  v1::GetTopologicalGraphResponse got;
+  ASSERT_TRUE(Call(&v1::MapService::Stub::GetTopologicalGraph, get, &got).ok());
+  EXPECT_EQ(got.graph().nodes_size(), 5);
+  int doors = 0;
+  for (const auto& n : got.graph().nodes()) {
+    if (n.kind() == v1::TOPOLOGICAL_NODE_KIND_DOOR) {
+      ++doors;
+      EXPECT_THAT(n.landmark(), HasSubstr("maps/office/textLandmarks/"));
+    }
+  }
+  EXPECT_EQ(doors, 3);
+}
+
+}  // namespace
+}  // namespace signmap::map_service
