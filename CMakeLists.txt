@@ -37,8 +37,14 @@ pkg_check_modules(TESSERACT IMPORTED_TARGET tesseract lept)
 
 add_subdirectory(proto)
 
-# Every folder below these roots that has a CMakeLists.txt is part of the build.
-foreach(root libs services clients tools bench tests)
+# bench/ and tests/ are single folders; below libs/, services/, clients/ and
+# tools/ every sub-folder that has a CMakeLists.txt is part of the build.
+foreach(dir bench tests)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+foreach(root libs services clients tools)
   file(GLOB children LIST_DIRECTORIES true RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/${root}/*)
   list(SORT children)
   foreach(child ${children})

@@ -10,12 +10,12 @@
 // YAML (world_yaml.h). WorldGeometry derives the wall segments from it.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "absl/status/status.h"
 #include "libs/common/sensor_types.h"
@@ -39,6 +39,9 @@ struct Rect {
 };
 
 enum class SpaceKind { kCorridor, kHall, kRoom };
+// "corridor", "hall", "room" (the names used in world files).
+const char* SpaceKindName(SpaceKind kind);
+std::optional<SpaceKind> ParseSpaceKind(std::string_view name);
 
 // A free-space rectangle: where the robot may drive.
 struct Space {
@@ -61,7 +64,7 @@ struct Plate {
   std::vector<std::string> lines;  // e.g. {"512"} or {"512", "Dr. Anna Weber"}
   double width_m = 0.15;           // paper 003: 15 x 12 cm plates
   double height_m = 0.12;
-  double center_height_m = 1.55;   // plate centre above the floor
+  double center_height_m = 1.55;  // plate centre above the floor
   // Signed distance along the wall from the door centre to the plate centre:
   // positive along the wall tangent t = (-n_y, n_x) for the door normal n.
   double offset_m = 0.75;
@@ -71,17 +74,20 @@ struct Plate {
 
 // A door recessed into a corridor wall.
 struct Door {
-  std::string id;                 // unique, e.g. "d512"
-  Eigen::Vector2d center{0, 0};   // middle of the opening on the wall line [m]
-  Eigen::Vector2d normal{0, 1};   // unit, axis-aligned, from the door into the corridor
+  std::string id;                // unique, e.g. "d512"
+  Eigen::Vector2d center{0, 0};  // middle of the opening on the wall line [m]
+  Eigen::Vector2d normal{0, 1};  // unit, axis-aligned, from the door into the corridor
   double width_m = 0.9;
   double height_m = 2.1;
-  double recess_depth_m = 0.15;   // d_door of paper 000 eq 2
+  double recess_depth_m = 0.15;  // d_door of paper 000 eq 2
   Rgb color{150, 105, 65};
   std::optional<Plate> plate;
 };
 
 enum class SignKind { kExit, kFireExtinguisher, kPoster, kLabel };
+// "exit", "fire_extinguisher", "poster", "label" (the names used in world files).
+const char* SignKindName(SignKind kind);
+std::optional<SignKind> ParseSignKind(std::string_view name);
 
 // Distractor text on a wall (EXIT, fire-extinguisher labels, posters).
 struct Sign {
@@ -107,19 +113,33 @@ struct World {
   std::string name;
   std::string description;
   double wall_height_m = 2.6;
-  uint64_t texture_seed = 1;        // seeds the procedural wall/floor textures
-  Pose2D start;                      // default robot start pose in map
+  uint64_t texture_seed = 1;  // seeds the procedural wall/floor textures
+  Pose2D start;               // default robot start pose in map
   std::vector<Space> spaces;
   std::vector<Door> doors;
   std::vector<Sign> signs;
   std::vector<Zone> zones;
+  // A tour for `signmap sim drive`: waypoints [m, map] along the corridor
+  // midlines, driven in order from `start`. Empty = the world has no tour.
+  std::vector<Eigen::Vector2d> tour;
 };
+
+// The wall tangent t = (-n.y, n.x) for an into-free-space normal n: the
+// direction to a viewer's right when they stand in front of the wall facing it.
+inline Eigen::Vector2d WallTangent(const Eigen::Vector2d& normal) {
+  return {-normal.y(), normal.x()};
+}
+
+// Centre of a door's plate on the wall line [m, map]: door.center + offset_m * t.
+inline Eigen::Vector2d PlateCenter(const Door& door, const Plate& plate) {
+  return door.center + plate.offset_m * WallTangent(door.normal);
+}
 
 // What a wall segment is made of.
 enum class SurfaceKind {
-  kWall,         // plain corridor wall
-  kDoorLeaf,     // the back of a door recess: the door itself
-  kRecessSide,   // the side walls (jambs) of a door recess
+  kWall,        // plain corridor wall
+  kDoorLeaf,    // the back of a door recess: the door itself
+  kRecessSide,  // the side walls (jambs) of a door recess
 };
 
 // A vertical wall face from floor to ceiling over the floor segment a→b.
@@ -134,9 +154,14 @@ struct WallSegment {
   double Length() const { return (b - a).norm(); }
 };
 
-// Checks the world's invariants (ids unique, sizes positive, normals
-// axis-aligned unit vectors, doors and signs on a wall, ...). The message
-// names the field, e.g. "doors[3].width_m: must be > 0 (got -0.9)".
+// Checks the world's invariants: at least one space; ids unique per list and
+// non-empty; sizes positive; normals axis-aligned unit vectors; every door
+// opening on a wall (free space in front, solid behind) with recesses not
+// overlapping; plates and signs on a wall, inside the wall height and clear of
+// door openings; colours and reflectivities in range; start and tour in free
+// space. Returns INVALID_ARGUMENT whose message starts with the field path,
+// e.g. "doors[3].width_m: must be > 0 (got -0.9)". Implemented in
+// world_validate.cc.
 absl::Status ValidateWorld(const World& world);
 
 // Rectangle of the recess behind a door: the opening on the wall, extended by

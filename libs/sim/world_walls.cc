@@ -58,7 +58,8 @@ void Classify(const World& world, const Eigen::Vector2d& m, const Eigen::Vector2
 Rect DoorRecess(const Door& door) {
   const Eigen::Vector2d t(-door.normal.y(), door.normal.x());
   const Eigen::Vector2d p1 = door.center + 0.5 * door.width_m * t;
-  const Eigen::Vector2d p2 = door.center - 0.5 * door.width_m * t - door.recess_depth_m * door.normal;
+  const Eigen::Vector2d p2 =
+      door.center - 0.5 * door.width_m * t - door.recess_depth_m * door.normal;
   return Rect{std::min(p1.x(), p2.x()), std::min(p1.y(), p2.y()), std::max(p1.x(), p2.x()),
               std::max(p1.y(), p2.y())};
 }
@@ -114,14 +115,16 @@ std::vector<WallSegment> ComputeWalls(const World& world) {
     for (int j = 0; j < ny; ++j) {
       const bool left = is_free(i - 1, j), right = is_free(i, j);
       if (left == right) continue;
-      add_edge({xs[i], ys[j]}, {xs[i], ys[j + 1]}, right ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(-1, 0));
+      add_edge({xs[i], ys[j]}, {xs[i], ys[j + 1]},
+               right ? Eigen::Vector2d(1, 0) : Eigen::Vector2d(-1, 0));
     }
   }
   for (int j = 0; j <= ny; ++j) {  // horizontal edges at ys[j]
     for (int i = 0; i < nx; ++i) {
       const bool below = is_free(i, j - 1), above = is_free(i, j);
       if (below == above) continue;
-      add_edge({xs[i], ys[j]}, {xs[i + 1], ys[j]}, above ? Eigen::Vector2d(0, 1) : Eigen::Vector2d(0, -1));
+      add_edge({xs[i], ys[j]}, {xs[i + 1], ys[j]},
+               above ? Eigen::Vector2d(0, 1) : Eigen::Vector2d(0, -1));
     }
   }
 
@@ -140,13 +143,20 @@ std::vector<WallSegment> ComputeWalls(const World& world) {
     if (!merged.empty()) {
       WallSegment& m = merged.back();
       const auto km = key(m), ke = key(e);
-      const bool same_line = std::get<0>(km) == std::get<0>(ke) && std::get<1>(km) == std::get<1>(ke) &&
+      const bool same_line = std::get<0>(km) == std::get<0>(ke) &&
+                             std::get<1>(km) == std::get<1>(ke) &&
                              std::abs(std::get<2>(km) - std::get<2>(ke)) < kEps &&
                              m.kind == e.kind && m.door_index == e.door_index;
       if (same_line) {
         // Segments along the same line: merge when they touch end to start.
-        if ((m.b - e.a).norm() < kEps) { m.b = e.b; continue; }
-        if ((e.b - m.a).norm() < kEps) { m.a = e.a; continue; }
+        if ((m.b - e.a).norm() < kEps) {
+          m.b = e.b;
+          continue;
+        }
+        if ((e.b - m.a).norm() < kEps) {
+          m.a = e.a;
+          continue;
+        }
       }
     }
     merged.push_back(e);
