@@ -56,3 +56,6 @@ add_test(NAME buf_lint
 
 # signmap.v1.MapService and the shared geometry messages (services/map).
 signmap_proto_library(NAME map PROTOS signmap/v1/map_service.proto signmap/v1/geometry.proto)
+
+# signmap.v1.OcrService and the shared Image message (services/ocr).
+signmap_proto_library(NAME ocr PROTOS signmap/v1/ocr_service.proto signmap/v1/image.proto)

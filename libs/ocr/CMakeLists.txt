@@ -13,10 +13,32 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc dnn freetype)
 signmap_cc_library(
   NAME ocr
   SRCS rectify.cc model_paths.cc db_detector.cc ppocr_recognizer.cc
+       detector_util.cc morph_detector.cc mser_detector.cc patch_features.cc patch_lr_model.cc
+       patch_lr_detector.cc doorplate_detector.cc detector_registry.cc
   HDRS text_types.h text_detector.h text_recognizer.h rectify.h model_paths.h db_detector.h
        ppocr_recognizer.h
+       detector_util.h morph_detector.h mser_detector.h patch_features.h patch_lr_model.h
+       patch_lr_detector.h doorplate_detector.h detector_registry.h
   DEPS signmap::common absl::status absl::statusor absl::strings absl::synchronization
-       opencv_core opencv_imgproc opencv_dnn
+       opencv_core opencv_imgproc opencv_dnn opencv_features2d
+)
+
+# The shipped patch-classifier weights (models/patch_lr_v1.txt, written by
+# signmap-train-textdet) are compiled in as patch_lr_default_weights.h, so the
+# service needs no file at run time. CMake re-runs when the file changes.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/models/patch_lr_v1.txt SIGNMAP_PATCH_LR_V1_WEIGHTS)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS models/patch_lr_v1.txt)
+configure_file(patch_lr_default_weights.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/libs/ocr/patch_lr_default_weights.h @ONLY)
+target_include_directories(signmap_ocr PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# The classical detectors (morph, MSER, MSER+NMS, patch classifier, doorplate
+# filter) and the registry on rendered plates; prints boxes per frame.
+signmap_cc_test(
+  NAME ocr_detectors_test
+  SRCS detectors_test.cc patch_lr_test.cc ocr_test_util.cc
+  DEPS signmap::ocr opencv_imgproc opencv_freetype
+  LABELS unit
 )
 
 # Model-free tests: rectification, model paths and errors, DB post-processing
@@ -45,4 +67,40 @@ signmap_cc_binary(
   NAME ocr_dnn_bench
   SRCS ocr_dnn_bench.cc ocr_test_util.cc
   DEPS signmap::ocr opencv_imgproc opencv_freetype benchmark::benchmark
+)
+
+# --- Serving side (ocr-service): Tesseract recognizer, safe image decoding,
+# the detect -> rectify -> recognize pipeline, engine factory and the
+# bounded worker pool. Separate targets so the engine library above stays
+# free of Tesseract for tools that do not need it.
+signmap_cc_library(
+  NAME ocr_tesseract
+  SRCS tesseract_recognizer.cc
+  HDRS tesseract_recognizer.h
+  DEPS signmap::ocr PkgConfig::TESSERACT opencv_imgproc absl::strings absl::synchronization
+)
+
+signmap_cc_library(
+  NAME ocr_pipeline
+  SRCS image_decode.cc ocr_pipeline.cc ocr_engines.cc engine_pool.cc
+  HDRS image_decode.h ocr_pipeline.h ocr_engines.h engine_pool.h
+  DEPS signmap::ocr signmap::ocr_tesseract opencv_imgcodecs opencv_imgproc absl::status
+       absl::statusor absl::strings absl::synchronization absl::time Threads::Threads
+)
+
+# Decode edge cases, pipeline and pool with fake engines (no models).
+signmap_cc_test(
+  NAME ocr_pipeline_unit_test
+  SRCS image_decode_test.cc ocr_pipeline_test.cc engine_pool_test.cc
+  DEPS signmap::ocr_pipeline opencv_imgcodecs
+  LABELS unit
+)
+
+# Tesseract on rendered plates (needs Debian's tesseract-ocr-eng data).
+signmap_cc_test(
+  NAME tesseract_recognizer_test
+  SRCS tesseract_recognizer_test.cc ocr_test_util.cc
+  DEPS signmap::ocr_tesseract signmap::ocr_pipeline opencv_imgproc opencv_freetype
+  LABELS models
+  ENV OMP_THREAD_LIMIT=1
 )

@@ -1,0 +1,353 @@
+#include "libs/ocr/ocr_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+
+namespace signmap::ocr {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+absl::Status CheckStop(const StopCheck& stop) { return stop ? stop() : absl::OkStatus(); }
+
+std::string Names(const std::vector<std::string>& names) { return absl::StrJoin(names, ", "); }
+
+cv::Rect2f BoundingBox(const Quad& q) {
+  float x0 = q[0].x, x1 = q[0].x, y0 = q[0].y, y1 = q[0].y;
+  for (const cv::Point2f& p : q) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+absl::Status CheckImage(const cv::Mat& bgr) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    return absl::InvalidArgumentError("image: empty or not an 8-bit 3-channel image");
+  }
+  return absl::OkStatus();
+}
+
+// Number of UTF-8 code points (continuation bytes not counted).
+int CodePoints(std::string_view s) {
+  int n = 0;
+  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+  return n;
+}
+
+}  // namespace
+
+absl::Status PipelineOptions::Validate() const {
+  if (default_detector.empty()) return absl::InvalidArgumentError("default_detector is empty");
+  if (default_recognizer.empty()) return absl::InvalidArgumentError("default_recognizer is empty");
+  if (absl::Status s = rectify.Validate(); !s.ok()) return s;
+  if (max_regions <= 0) return absl::InvalidArgumentError("max_regions must be > 0");
+  if (max_given_regions <= 0) return absl::InvalidArgumentError("max_given_regions must be > 0");
+  if (!(block_gap_ratio >= 0.0f)) return absl::InvalidArgumentError("block_gap_ratio must be >= 0");
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::unique_ptr<OcrPipeline>> OcrPipeline::Create(OcrEngines engines,
+                                                                 const PipelineOptions& options) {
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  if (engines.detectors.find(options.default_detector) == engines.detectors.end()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("default detector \"", options.default_detector, "\" is not loaded"));
+  }
+  if (engines.recognizers.find(options.default_recognizer) == engines.recognizers.end()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("default recognizer \"", options.default_recognizer, "\" is not loaded"));
+  }
+  return std::unique_ptr<OcrPipeline>(new OcrPipeline(std::move(engines), options));
+}
+
+OcrPipeline::OcrPipeline(OcrEngines engines, const PipelineOptions& options)
+    : engines_(std::move(engines)), options_(options) {}
+
+std::vector<std::string> OcrPipeline::detector_names() const {
+  std::vector<std::string> names;
+  for (const auto& [name, engine] : engines_.detectors) names.push_back(name);
+  return names;
+}
+
+std::vector<std::string> OcrPipeline::recognizer_names() const {
+  std::vector<std::string> names;
+  for (const auto& [name, engine] : engines_.recognizers) names.push_back(name);
+  return names;
+}
+
+absl::StatusOr<const TextDetector*> OcrPipeline::FindDetector(const std::string& name) const {
+  const std::string& key = name.empty() ? options_.default_detector : name;
+  const auto it = engines_.detectors.find(key);
+  if (it == engines_.detectors.end()) {
+    return absl::InvalidArgumentError(absl::StrCat("options.detector: unknown detector \"", key,
+                                                   "\"; available: ", Names(detector_names())));
+  }
+  return it->second.get();
+}
+
+absl::StatusOr<const TextRecognizer*> OcrPipeline::FindRecognizer(const std::string& name) const {
+  const std::string& key = name.empty() ? options_.default_recognizer : name;
+  const auto it = engines_.recognizers.find(key);
+  if (it == engines_.recognizers.end()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("options.recognizer: unknown recognizer \"", key,
+                     "\"; available: ", Names(recognizer_names())));
+  }
+  return it->second.get();
+}
+
+absl::Status OcrPipeline::ValidateReadOptions(const ReadOptions& options, cv::Size image_size,
+                                              bool check_detector, bool check_recognizer) const {
+  if (check_detector) {
+    if (auto d = FindDetector(options.detector); !d.ok()) return d.status();
+    if (options.roi.has_value()) {
+      const cv::Rect& r = *options.roi;
+      if (r.width <= 0 || r.height <= 0 || r.x < 0 || r.y < 0 ||
+          r.x > image_size.width - r.width || r.y > image_size.height - r.height) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "options.roi: x=", r.x, " y=", r.y, " width=", r.width, " height=", r.height,
+            " is empty or not inside the ", image_size.width, "x", image_size.height, " image"));
+      }
+    }
+  }
+  if (check_recognizer) {
+    if (auto r = FindRecognizer(options.recognizer); !r.ok()) return r.status();
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<TextRegion>> OcrPipeline::RunDetector(
+    const cv::Mat& bgr, const ReadOptions& options, const TextDetector& detector) const {
+  if (absl::Status s = ValidateReadOptions(options, bgr.size(), true, false); !s.ok()) return s;
+  const cv::Rect roi = options.roi.value_or(cv::Rect(0, 0, bgr.cols, bgr.rows));
+  absl::StatusOr<std::vector<TextRegion>> regions;
+  try {
+    regions = detector.Detect(bgr(roi));
+  } catch (const cv::Exception& e) {
+    return absl::InternalError(absl::StrCat("detector ", std::string(detector.name()), " failed: ",
+                                            e.what()));
+  }
+  if (!regions.ok()) return regions.status();
+  for (TextRegion& r : *regions) {
+    for (cv::Point2f& p : r.quad_px) p += cv::Point2f(roi.x, roi.y);
+  }
+  return regions;
+}
+
+absl::StatusOr<Line> OcrPipeline::ReadLine(const cv::Mat& bgr, const Quad& quad,
+                                           const TextRecognizer& recognizer,
+                                           bool digits_only) const {
+  Line line;
+  line.quad_px = quad;
+  auto crop = RectifyQuad(bgr, quad, options_.rectify);
+  if (!crop.ok()) return crop.status();
+  RecognizeOptions rec_options;
+  rec_options.digits_only = digits_only;
+  absl::StatusOr<RecognizedText> read;
+  try {
+    read = recognizer.Recognize(*crop, rec_options);
+  } catch (const cv::Exception& e) {
+    return absl::InternalError(
+        absl::StrCat("recognizer ", std::string(recognizer.name()), " failed: ", e.what()));
+  }
+  if (!read.ok()) return read.status();
+  line.text = std::move(read->text);
+  line.confidence = std::clamp(read->confidence, 0.0f, 1.0f);
+  line.words = SplitWords(line.text, quad, line.confidence);
+  return line;
+}
+
+absl::StatusOr<DetectResult> OcrPipeline::Detect(const cv::Mat& bgr, const ReadOptions& options,
+                                                 const StopCheck& stop) const {
+  const auto t0 = Clock::now();
+  if (absl::Status s = CheckImage(bgr); !s.ok()) return s;
+  auto detector = FindDetector(options.detector);
+  if (!detector.ok()) return detector.status();
+  if (absl::Status s = CheckStop(stop); !s.ok()) return s;
+  DetectResult result;
+  auto regions = RunDetector(bgr, options, **detector);
+  if (!regions.ok()) return regions.status();
+  result.regions = std::move(*regions);
+  result.detector_engine = std::string((*detector)->name());
+  result.timings.detect_ms = MsSince(t0);
+  result.timings.total_ms = result.timings.detect_ms;
+  return result;
+}
+
+absl::StatusOr<ReadResult> OcrPipeline::ReadSigns(const cv::Mat& bgr, const ReadOptions& options,
+                                                  const StopCheck& stop) const {
+  const auto t0 = Clock::now();
+  if (absl::Status s = CheckImage(bgr); !s.ok()) return s;
+  // Resolve both engines first: an unknown recognizer must fail before the
+  // expensive detection runs.
+  auto detector = FindDetector(options.detector);
+  if (!detector.ok()) return detector.status();
+  auto recognizer = FindRecognizer(options.recognizer);
+  if (!recognizer.ok()) return recognizer.status();
+  if (absl::Status s = CheckStop(stop); !s.ok()) return s;
+
+  ReadResult result;
+  result.detector_engine = std::string((*detector)->name());
+  result.recognizer_engine = std::string((*recognizer)->name());
+  auto regions = RunDetector(bgr, options, **detector);
+  if (!regions.ok()) return regions.status();
+  result.timings.detect_ms = MsSince(t0);
+  if (static_cast<int>(regions->size()) > options_.max_regions) {
+    std::stable_sort(regions->begin(), regions->end(),
+                     [](const TextRegion& a, const TextRegion& b) { return a.score > b.score; });
+    regions->resize(options_.max_regions);
+  }
+
+  const auto t1 = Clock::now();
+  std::vector<Line> lines;
+  for (const TextRegion& region : *regions) {
+    if (absl::Status s = CheckStop(stop); !s.ok()) return s;
+    auto line = ReadLine(bgr, region.quad_px, **recognizer, options.digits_only);
+    // A degenerate detection is skipped, not fatal for the frame.
+    if (!line.ok() && line.status().code() == absl::StatusCode::kInvalidArgument) continue;
+    if (!line.ok()) return line.status();
+    if (line->text.empty()) continue;
+    line->detection_score = region.score;
+    lines.push_back(std::move(*line));
+  }
+  result.timings.recognize_ms = MsSince(t1);
+  result.blocks = GroupIntoBlocks(std::move(lines), options_.block_gap_ratio);
+  result.timings.total_ms = MsSince(t0);
+  return result;
+}
+
+absl::StatusOr<RecognizeResult> OcrPipeline::RecognizeRegions(const cv::Mat& bgr,
+                                                              const std::vector<Quad>& regions,
+                                                              const ReadOptions& options,
+                                                              const StopCheck& stop) const {
+  const auto t0 = Clock::now();
+  if (absl::Status s = CheckImage(bgr); !s.ok()) return s;
+  auto recognizer = FindRecognizer(options.recognizer);
+  if (!recognizer.ok()) return recognizer.status();
+  if (regions.empty()) return absl::InvalidArgumentError("regions: at least one region is needed");
+  if (static_cast<int>(regions.size()) > options_.max_given_regions) {
+    return absl::InvalidArgumentError(absl::StrCat("regions: ", regions.size(),
+                                                   " regions exceed the limit of ",
+                                                   options_.max_given_regions));
+  }
+  // Validate every quad before any recognition runs.
+  for (size_t i = 0; i < regions.size(); ++i) {
+    for (const cv::Point2f& p : regions[i]) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::fabs(p.x) > 1e6f ||
+          std::fabs(p.y) > 1e6f) {
+        return absl::InvalidArgumentError(absl::StrCat("regions[", i, "]: non-finite corner"));
+      }
+    }
+    const cv::Rect2f box = BoundingBox(regions[i]);
+    const cv::Rect2f image(0, 0, bgr.cols, bgr.rows);
+    if ((box & image).area() <= 0.0f) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("regions[", i, "]: does not overlap the ", bgr.cols, "x", bgr.rows,
+                       " image"));
+    }
+  }
+  RecognizeResult result;
+  result.recognizer_engine = std::string((*recognizer)->name());
+  for (size_t i = 0; i < regions.size(); ++i) {
+    if (absl::Status s = CheckStop(stop); !s.ok()) return s;
+    auto line = ReadLine(bgr, regions[i], **recognizer, options.digits_only);
+    if (!line.ok() && line.status().code() == absl::StatusCode::kInvalidArgument) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("regions[", i, "]: ", line.status().message()));
+    }
+    if (!line.ok()) return line.status();
+    result.lines.push_back(std::move(*line));
+  }
+  result.timings.recognize_ms = MsSince(t0);
+  result.timings.total_ms = result.timings.recognize_ms;
+  return result;
+}
+
+std::vector<Word> SplitWords(const std::string& text, const Quad& q, float confidence) {
+  std::vector<Word> words;
+  const int total = CodePoints(text);
+  if (total == 0) return words;
+  const auto lerp = [](const cv::Point2f& a, const cv::Point2f& b, float t) {
+    return a + (b - a) * t;
+  };
+  int offset = 0;  // code points before the current word
+  for (absl::string_view w : absl::StrSplit(text, ' ')) {
+    const int n = CodePoints(std::string_view(w.data(), w.size()));
+    if (n > 0) {
+      const float t0 = static_cast<float>(offset) / total;
+      const float t1 = static_cast<float>(offset + n) / total;
+      Word word;
+      word.text = std::string(w);
+      word.quad_px = {lerp(q[0], q[1], t0), lerp(q[0], q[1], t1), lerp(q[3], q[2], t1),
+                      lerp(q[3], q[2], t0)};
+      word.confidence = confidence;
+      words.push_back(std::move(word));
+    }
+    offset += n + 1;
+  }
+  return words;
+}
+
+std::vector<Block> GroupIntoBlocks(std::vector<Line> lines, float block_gap_ratio) {
+  const size_t n = lines.size();
+  std::vector<cv::Rect2f> boxes(n);
+  for (size_t i = 0; i < n; ++i) boxes[i] = BoundingBox(lines[i].quad_px);
+  // Union-find over "close enough" pairs.
+  std::vector<size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  const std::function<size_t(size_t)> find = [&](size_t i) {
+    return parent[i] == i ? i : parent[i] = find(parent[i]);
+  };
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      const cv::Rect2f& a = boxes[i];
+      const cv::Rect2f& b = boxes[j];
+      const float overlap_x = std::min(a.x + a.width, b.x + b.width) - std::max(a.x, b.x);
+      const float gap_y = std::max(a.y, b.y) - std::min(a.y + a.height, b.y + b.height);
+      if (overlap_x > 0 && gap_y <= block_gap_ratio * std::max(a.height, b.height)) {
+        parent[find(i)] = find(j);
+      }
+    }
+  }
+  std::map<size_t, std::vector<size_t>> groups;
+  for (size_t i = 0; i < n; ++i) groups[find(i)].push_back(i);
+  std::vector<Block> blocks;
+  for (auto& [root, members] : groups) {
+    std::sort(members.begin(), members.end(),
+              [&](size_t a, size_t b) { return boxes[a].y < boxes[b].y; });
+    Block block;
+    cv::Rect2f box = boxes[members[0]];
+    float conf_sum = 0.0f;
+    for (size_t m : members) {
+      box |= boxes[m];
+      conf_sum += lines[m].confidence;
+      block.lines.push_back(std::move(lines[m]));
+    }
+    block.confidence = conf_sum / members.size();
+    block.quad_px = {cv::Point2f(box.x, box.y), cv::Point2f(box.x + box.width, box.y),
+                     cv::Point2f(box.x + box.width, box.y + box.height),
+                     cv::Point2f(box.x, box.y + box.height)};
+    blocks.push_back(std::move(block));
+  }
+  std::sort(blocks.begin(), blocks.end(), [](const Block& a, const Block& b) {
+    return a.quad_px[0].y != b.quad_px[0].y ? a.quad_px[0].y < b.quad_px[0].y
+                                            : a.quad_px[0].x < b.quad_px[0].x;
+  });
+  return blocks;
+}
+
+}  // namespace signmap::ocr

@@ -1,0 +1,187 @@
+// OcrPipeline: detection -> rectification -> recognition on one frame, with
+// results shaped like Cloud Vision's (blocks -> lines -> words, each with a
+// quadrilateral in full-image pixels and a confidence in [0, 1]).
+//
+// A pipeline owns one set of engines (OcrEngines: detectors and recognizers
+// by request name, loaded once) and is used by ONE thread at a time — the
+// engines are not thread-safe (TesseractRecognizer) or serialize internally
+// (DbDetector). EnginePool (engine_pool.h) gives each worker thread its own
+// pipeline.
+//
+// Every call takes a StopCheck, polled between stages and between regions,
+// so that work for a cancelled or expired call stops early (the status it
+// returns is returned by the call).
+#pragma once
+
+#include <array>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <opencv2/core/mat.hpp>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "libs/ocr/rectify.h"
+#include "libs/ocr/text_detector.h"
+#include "libs/ocr/text_recognizer.h"
+#include "libs/ocr/text_types.h"
+
+namespace signmap::ocr {
+
+using Quad = std::array<cv::Point2f, 4>;  // TextRegion order: TL, TR, BR, BL [px]
+
+// The engines of one pipeline, keyed by the names requests use ("db",
+// "tesseract", "ppocr", ...). Owned; not shared between threads.
+struct OcrEngines {
+  std::map<std::string, std::unique_ptr<TextDetector>, std::less<>> detectors;
+  std::map<std::string, std::unique_ptr<TextRecognizer>, std::less<>> recognizers;
+};
+
+// Returns OK to go on, or the status to stop with (CANCELLED,
+// DEADLINE_EXCEEDED). An empty function never stops.
+using StopCheck = std::function<absl::Status()>;
+
+// Per-request options (mirrors signmap.v1.ReadOptions; the field names are
+// used in error messages as "options.<field>").
+struct ReadOptions {
+  std::string detector;    // request name; empty = PipelineOptions::default_detector
+  std::string recognizer;  // request name; empty = PipelineOptions::default_recognizer
+  bool digits_only = false;  // read only 0-9 (room numbers)
+  // Region of interest in image pixels; detection only looks inside it (the
+  // result is still in full-image pixels). Unset = the whole image.
+  std::optional<cv::Rect> roi;
+};
+
+struct Word {
+  std::string text;          // UTF-8, no spaces
+  Quad quad_px;              // approximate: the line quad cut in proportion to characters
+  float confidence = 0.0f;   // [0, 1]; the line's confidence
+};
+
+struct Line {
+  std::string text;             // UTF-8, single spaces between words
+  Quad quad_px;                 // the detected (or given) region
+  float confidence = 0.0f;      // [0, 1] recognizer confidence
+  float detection_score = 0.0f; // [0, 1] detector score; 0 for given regions
+  std::vector<Word> words;
+};
+
+struct Block {
+  Quad quad_px;              // axis-aligned box around the block's lines
+  float confidence = 0.0f;   // [0, 1] mean of the lines' confidences
+  std::vector<Line> lines;   // top to bottom
+};
+
+// Wall-clock time per stage [ms] on the worker thread.
+struct StageTimings {
+  double detect_ms = 0.0;
+  double recognize_ms = 0.0;  // rectification included
+  double total_ms = 0.0;      // the whole pipeline call
+};
+
+struct ReadResult {
+  std::vector<Block> blocks;       // top to bottom, then left to right
+  std::string detector_engine;     // TextDetector::name() of the engine that ran
+  std::string recognizer_engine;   // TextRecognizer::name()
+  StageTimings timings;
+};
+
+struct DetectResult {
+  std::vector<TextRegion> regions;  // full-image pixels, top to bottom
+  std::string detector_engine;
+  StageTimings timings;
+};
+
+struct RecognizeResult {
+  std::vector<Line> lines;  // one per given region, same order; text may be empty
+  std::string recognizer_engine;
+  StageTimings timings;
+};
+
+struct PipelineOptions {
+  std::string default_detector = "db";
+  std::string default_recognizer = "tesseract";
+  // Crop preparation before recognition (quiet zone taken from the image;
+  // the Tesseract recognizer adds its own white padding on top).
+  RectifyOptions rectify = {/*margin_ratio=*/0.15f, /*output_height_px=*/0,
+                            /*max_side_px=*/4096};
+  // At most this many detected regions are recognized per frame (the
+  // highest-scoring ones): a textured wall must not cost seconds.
+  int max_regions = 24;  // > 0
+  // Lines whose vertical gap is at most this times the taller line's height,
+  // and which overlap horizontally, form one block (one doorplate).
+  float block_gap_ratio = 1.2f;  // >= 0
+  // Given regions (RecognizeRegions): at most this many per call.
+  int max_given_regions = 64;  // > 0
+
+  absl::Status Validate() const;
+};
+
+class OcrPipeline {
+ public:
+  // Errors: INVALID_ARGUMENT for bad options or when a default engine is
+  // not among `engines`.
+  static absl::StatusOr<std::unique_ptr<OcrPipeline>> Create(OcrEngines engines,
+                                                             const PipelineOptions& options = {});
+
+  // Detect, rectify, recognize, group into blocks. Lines that read as empty
+  // are dropped.
+  //   bgr: CV_8UC3 frame (see image_decode.h).
+  // Errors: INVALID_ARGUMENT naming "options.detector" / "options.recognizer"
+  // (unknown name) or "options.roi" (empty or not inside the image); the
+  // StopCheck's status; INTERNAL from an engine.
+  absl::StatusOr<ReadResult> ReadSigns(const cv::Mat& bgr, const ReadOptions& options,
+                                       const StopCheck& stop = {}) const;
+
+  // Detection only (options.recognizer and digits_only are ignored).
+  absl::StatusOr<DetectResult> Detect(const cv::Mat& bgr, const ReadOptions& options,
+                                      const StopCheck& stop = {}) const;
+
+  // Recognizes given quads (full-image pixels), one Line per quad.
+  // Errors additionally: INVALID_ARGUMENT "regions[i]: ..." for a
+  // degenerate or non-finite quad, "regions: ..." for none or too many.
+  absl::StatusOr<RecognizeResult> RecognizeRegions(const cv::Mat& bgr,
+                                                   const std::vector<Quad>& regions,
+                                                   const ReadOptions& options,
+                                                   const StopCheck& stop = {}) const;
+
+  // The option checks the calls above start with, for callers that want to
+  // fail fast before queueing work: the named engines exist (when
+  // `check_detector` / `check_recognizer`) and options.roi lies inside an
+  // image of `image_size` (when check_detector). INVALID_ARGUMENT naming
+  // the field. Reads only immutable state: safe to call from any thread,
+  // also while another thread runs the pipeline.
+  absl::Status ValidateReadOptions(const ReadOptions& options, cv::Size image_size,
+                                   bool check_detector, bool check_recognizer) const;
+
+  // Request names of the loaded engines, sorted.
+  std::vector<std::string> detector_names() const;
+  std::vector<std::string> recognizer_names() const;
+  const PipelineOptions& options() const { return options_; }
+
+ private:
+  OcrPipeline(OcrEngines engines, const PipelineOptions& options);
+
+  absl::StatusOr<const TextDetector*> FindDetector(const std::string& name) const;
+  absl::StatusOr<const TextRecognizer*> FindRecognizer(const std::string& name) const;
+  // Detection inside options.roi, offset to full-image pixels.
+  absl::StatusOr<std::vector<TextRegion>> RunDetector(const cv::Mat& bgr,
+                                                      const ReadOptions& options,
+                                                      const TextDetector& detector) const;
+  absl::StatusOr<Line> ReadLine(const cv::Mat& bgr, const Quad& quad,
+                                const TextRecognizer& recognizer, bool digits_only) const;
+
+  const OcrEngines engines_;
+  const PipelineOptions options_;
+};
+
+// Groups lines into blocks (see PipelineOptions::block_gap_ratio).
+std::vector<Block> GroupIntoBlocks(std::vector<Line> lines, float block_gap_ratio);
+
+// Splits `line.text` at spaces into words with proportional sub-quads.
+std::vector<Word> SplitWords(const std::string& text, const Quad& quad_px, float confidence);
+
+}  // namespace signmap::ocr

@@ -1,0 +1,129 @@
+// OcrPipeline with fake engines: ROI offsets, blocks/lines/words, option
+// errors naming the field, stop checks.
+#include "libs/ocr/ocr_pipeline.h"
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "libs/ocr/fake_engines.h"
+
+namespace signmap::ocr {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+using testing::FakeCounters;
+using testing::MakeFakePipeline;
+using testing::RectQuad;
+
+const cv::Mat kFrame(240, 320, CV_8UC3, cv::Scalar::all(200));
+
+std::vector<TextRegion> PlateRegions() {
+  // Two lines of one plate and a far-away third line.
+  return {{RectQuad(40, 40, 100, 20), 0.9f},
+          {RectQuad(40, 66, 120, 16), 0.8f},
+          {RectQuad(220, 200, 60, 14), 0.7f}};
+}
+
+TEST(OcrPipelineTest, ReadSignsGroupsLinesIntoBlocks) {
+  FakeCounters counters;
+  auto pipeline = MakeFakePipeline(PlateRegions(), 0, 0, &counters);
+  auto result = pipeline->ReadSigns(kFrame, {});
+  ASSERT_TRUE(result.ok()) << result.status();
+  ASSERT_EQ(result->blocks.size(), 2u);
+  EXPECT_EQ(result->blocks[0].lines.size(), 2u);
+  EXPECT_EQ(result->blocks[1].lines.size(), 1u);
+  const Line& line = result->blocks[0].lines[0];
+  EXPECT_EQ(line.text, "Room 7");
+  EXPECT_FLOAT_EQ(line.confidence, 0.9f);
+  EXPECT_FLOAT_EQ(line.detection_score, 0.9f);
+  ASSERT_EQ(line.words.size(), 2u);
+  EXPECT_EQ(line.words[0].text, "Room");
+  EXPECT_EQ(line.words[1].text, "7");
+  EXPECT_NEAR(line.words[0].quad_px[0].x, 40.0f, 1e-3);
+  EXPECT_NEAR(line.words[1].quad_px[1].x, 140.0f, 1e-3);
+  EXPECT_EQ(result->detector_engine, "fake_detector");
+  EXPECT_EQ(result->recognizer_engine, "fake_recognizer");
+  EXPECT_EQ(counters.recognize_calls.load(), 3);
+  EXPECT_GE(result->timings.total_ms, result->timings.detect_ms);
+}
+
+TEST(OcrPipelineTest, RoiOffsetsRegionsToFullImagePixels) {
+  auto pipeline = MakeFakePipeline({{RectQuad(5, 5, 50, 10), 0.9f}}, 0, 0, nullptr);
+  ReadOptions options;
+  options.roi = cv::Rect(100, 50, 120, 80);
+  auto detected = pipeline->Detect(kFrame, options);
+  ASSERT_TRUE(detected.ok()) << detected.status();
+  ASSERT_EQ(detected->regions.size(), 1u);
+  EXPECT_FLOAT_EQ(detected->regions[0].quad_px[0].x, 105.0f);
+  EXPECT_FLOAT_EQ(detected->regions[0].quad_px[0].y, 55.0f);
+}
+
+TEST(OcrPipelineTest, BadOptionsNameTheField) {
+  auto pipeline = MakeFakePipeline(PlateRegions(), 0, 0, nullptr);
+  ReadOptions options;
+  options.detector = "nope";
+  auto r = pipeline->ReadSigns(kFrame, options);
+  EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(r.status().message()), StartsWith("options.detector: unknown"));
+  EXPECT_THAT(std::string(r.status().message()), HasSubstr("available: fake"));
+  options = {};
+  options.recognizer = "nope";
+  r = pipeline->ReadSigns(kFrame, options);
+  EXPECT_THAT(std::string(r.status().message()), StartsWith("options.recognizer: unknown"));
+  for (const cv::Rect roi : {cv::Rect(300, 0, 50, 10), cv::Rect(0, 0, 0, 10),
+                             cv::Rect(-1, 0, 10, 10), cv::Rect(0, 200, 10, 41)}) {
+    options = {};
+    options.roi = roi;
+    r = pipeline->ReadSigns(kFrame, options);
+    EXPECT_EQ(r.status().code(), absl::StatusCode::kInvalidArgument) << roi.x << "," << roi.y << " " << roi.width << "x" << roi.height;
+    EXPECT_THAT(std::string(r.status().message()), StartsWith("options.roi:")) << roi.x << "," << roi.y << " " << roi.width << "x" << roi.height;
+  }
+}
+
+TEST(OcrPipelineTest, RecognizeRegionsKeepsOrderAndValidatesQuads) {
+  auto pipeline = MakeFakePipeline({}, 0, 0, nullptr);
+  ReadOptions digits;
+  digits.digits_only = true;
+  auto r = pipeline->RecognizeRegions(kFrame, {RectQuad(10, 10, 50, 20), RectQuad(10, 40, 50, 20)},
+                                      digits);
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_EQ(r->lines.size(), 2u);
+  EXPECT_EQ(r->lines[1].text, "42");
+  EXPECT_FLOAT_EQ(r->lines[1].quad_px[0].y, 40.0f);
+
+  auto bad = pipeline->RecognizeRegions(kFrame, {RectQuad(10, 10, 50, 20), RectQuad(500, 500, 5, 5)},
+                                        {});
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(bad.status().message()), StartsWith("regions[1]:"));
+  bad = pipeline->RecognizeRegions(kFrame, {RectQuad(10, 10, 0.1f, 20)}, {});
+  EXPECT_THAT(std::string(bad.status().message()), StartsWith("regions[0]:"));
+  Quad nan_quad = RectQuad(10, 10, 50, 20);
+  nan_quad[2].x = std::nanf("");
+  bad = pipeline->RecognizeRegions(kFrame, {nan_quad}, {});
+  EXPECT_THAT(std::string(bad.status().message()), StartsWith("regions[0]: non-finite"));
+  bad = pipeline->RecognizeRegions(kFrame, {}, {});
+  EXPECT_THAT(std::string(bad.status().message()), StartsWith("regions:"));
+}
+
+TEST(OcrPipelineTest, StopCheckStopsBetweenRegions) {
+  FakeCounters counters;
+  std::vector<TextRegion> many;
+  for (int i = 0; i < 10; ++i) many.push_back({RectQuad(10, 10 + 20 * i, 60, 12), 0.9f});
+  auto pipeline = MakeFakePipeline(many, 0, 0, &counters);
+  int checks = 0;
+  const StopCheck stop = [&] {
+    return ++checks > 3 ? absl::CancelledError("stop") : absl::OkStatus();
+  };
+  auto r = pipeline->ReadSigns(kFrame, {}, stop);
+  EXPECT_EQ(r.status().code(), absl::StatusCode::kCancelled);
+  EXPECT_EQ(counters.recognize_calls.load(), 2);  // check 1 before detection, then 2 lines
+}
+
+TEST(OcrPipelineTest, CreateNeedsTheDefaultEngines) {
+  OcrEngines engines;
+  EXPECT_EQ(OcrPipeline::Create(std::move(engines)).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace signmap::ocr
