@@ -81,6 +81,13 @@ int main(int argc, char** argv) {
   ocr::PipelineOptions pipeline_options;
   ocr::EngineSetOptions engine_options;
   svc::OcrServiceOptions service_options;
+  // Defaults measured by bench/ocr_fleet_bench on hotel5 door-area frames, one
+  // core: PP-OCR at a 480x352 DB input read every room number (300/300) at
+  // ~112-126 ms CPU per frame; Tesseract read 0.81 (480x352) / 0.86 (640x480);
+  // 640x480 costs ~168-173 ms with PP-OCR, and 320x256 read 0.93.
+  pipeline_options.default_recognizer = "ppocr";
+  engine_options.detector_registry.db.input_width_px = 480;
+  engine_options.detector_registry.db.input_height_px = 352;
   std::string model_dir;
   std::string detectors = absl::StrJoin(ocr::KnownDetectorNames(), ",");
   std::string recognizers = "tesseract,ppocr";

@@ -38,6 +38,7 @@ class ServiceProcess {
     std::vector<std::string> args = {kBinary, "--listen_address=127.0.0.1:0",
                                      "--port_file=" + port_file, "--workers=1",
                                      "--detectors=db", "--recognizers=tesseract",
+                                     "--default_recognizer=tesseract",  // only one loaded
                                      "--metrics_address="};
     args.insert(args.end(), extra_flags.begin(), extra_flags.end());
     pid_ = fork();
