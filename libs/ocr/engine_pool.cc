@@ -1,5 +1,7 @@
 #include "libs/ocr/engine_pool.h"
 
+#include "absl/strings/str_format.h"
+
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
@@ -92,6 +94,22 @@ absl::Status EnginePool::SubmitAll(std::vector<PoolJob> jobs) {
         "the OCR queue is full (", queue_.size(), " waiting, ", busy_.load(), " of ",
         workers(), " workers busy); retry later or add ocr-service replicas"));
   }
+  if (mean_service_ms_ > 0.0) {
+    // Jobs ahead of the last of these, spread over the workers, then its own run.
+    const double ahead = static_cast<double>(queue_.size() + busy_.load() + jobs.size() - 1);
+    const double expected_ms = (ahead / workers() + 1.0) * mean_service_ms_;
+    for (const PoolJob& job : jobs) {
+      if (job.control.deadline == absl::InfiniteFuture()) continue;
+      const double remaining_ms = absl::ToDoubleMilliseconds(job.control.deadline - now);
+      if (expected_ms > remaining_ms) {
+        return absl::ResourceExhaustedError(absl::StrFormat(
+            "the OCR service is overloaded: expected wait %.0f ms exceeds the call's remaining "
+            "deadline of %.0f ms (%d waiting, %d of %d workers busy); retry later or add "
+            "ocr-service replicas",
+            expected_ms, remaining_ms, static_cast<int>(queue_.size()), busy_.load(), workers()));
+      }
+    }
+  }
   for (PoolJob& job : jobs) {
     job.control.enqueued = now;
     queue_.push_back(std::move(job));
@@ -121,6 +139,11 @@ void EnginePool::WorkerLoop(const OcrPipeline* pipeline) {
     job.control.started = absl::Now();
     const absl::Status start = job.control.Check();
     job.run(start.ok() ? pipeline : nullptr, job.control, start);
+    if (start.ok()) {
+      const double ms = absl::ToDoubleMilliseconds(absl::Now() - job.control.started);
+      absl::MutexLock lock(&mu_);
+      mean_service_ms_ = mean_service_ms_ == 0.0 ? ms : 0.8 * mean_service_ms_ + 0.2 * ms;
+    }
     busy_.fetch_sub(1);
   }
 }

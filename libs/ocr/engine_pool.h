@@ -87,7 +87,10 @@ class EnginePool {
   EnginePool& operator=(const EnginePool&) = delete;
 
   // Queues `job`. RESOURCE_EXHAUSTED when queue_capacity jobs are waiting,
-  // UNAVAILABLE after shutdown began, INVALID_ARGUMENT without a callback.
+  // or when the expected wait (jobs ahead ÷ workers × the running mean job
+  // time) plus one job time would pass the job's deadline — so overload is
+  // answered at once instead of with DEADLINE_EXCEEDED later. UNAVAILABLE
+  // after shutdown began, INVALID_ARGUMENT without a callback.
   // On error the callback is not called.
   absl::Status Submit(PoolJob job);
 
@@ -137,6 +140,10 @@ class EnginePool {
   std::atomic<int> busy_{0};
 
   mutable absl::Mutex mu_;
+  // Exponential moving average of the time a job holds a worker [ms]; 0
+  // until the first job ran. Used to refuse, at admission, jobs that would
+  // wait past their deadline (RESOURCE_EXHAUSTED at once, not a time-out).
+  double mean_service_ms_ ABSL_GUARDED_BY(mu_) = 0.0;
   std::deque<PoolJob> queue_ ABSL_GUARDED_BY(mu_);
   bool stopping_ ABSL_GUARDED_BY(mu_) = false;
 };

@@ -74,6 +74,28 @@ TEST(EnginePoolTest, FullQueueIsResourceExhausted) {
   EXPECT_TRUE(ReadOn(*pool, absl::Seconds(10)).ok());
 }
 
+TEST(EnginePoolTest, JobThatWouldMissItsDeadlineIsRefusedAtOnce) {
+  FakeCounters counters;
+  // 1 worker, plenty of queue; each job takes ~200 ms.
+  auto pool = MakePool(1, 16, 200, 0, 0, &counters);
+  ASSERT_TRUE(ReadOn(*pool, absl::Seconds(10)).ok());  // learns the job time
+  std::vector<std::future<absl::StatusOr<ReadResult>>> running;
+  for (int i = 0; i < 3; ++i) {
+    running.push_back(std::async(std::launch::async, [&] { return ReadOn(*pool, absl::Seconds(10)); }));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // ~3 jobs ahead x 200 ms + its own 200 ms > a 300 ms deadline.
+  const absl::Time t0 = absl::Now();
+  auto refused = ReadOn(*pool, absl::Milliseconds(300));
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kResourceExhausted) << refused.status();
+  EXPECT_THAT(std::string(refused.status().message()), ::testing::HasSubstr("expected wait"));
+  EXPECT_LT(absl::Now() - t0, absl::Milliseconds(100));  // answered at admission
+  // A caller with time to spare is still queued and served.
+  auto patient = ReadOn(*pool, absl::Seconds(10));
+  EXPECT_TRUE(patient.ok()) << patient.status();
+  for (auto& f : running) EXPECT_TRUE(f.get().ok());
+}
+
 TEST(EnginePoolTest, CancelledJobStopsBetweenRegions) {
   FakeCounters counters;
   // 20 regions x 30 ms = 600 ms of recognition if nothing stops it.
