@@ -1,0 +1,7 @@
+# signmap-eval-matching: G-ORB vs I-ORB matching accuracy (paper 002 Table 3).
+signmap_cc_binary(
+  NAME vision_eval
+  OUTPUT_NAME signmap-eval-matching
+  SRCS main.cc
+  DEPS signmap::vision_eval absl::strings absl::str_format
+)
