@@ -53,7 +53,11 @@ function(signmap_cc_test)
   endif()
   set(props TIMEOUT ${A_TIMEOUT})
   if(A_LABELS)
-    list(APPEND props LABELS "${A_LABELS}")
+    # CMake 3.25's gtest_discover_tests splits a list-valued property, so a
+    # second label would be read as a property name: only the first label is
+    # applied (ctest -L FIRST). Put the most useful label first.
+    list(GET A_LABELS 0 first_label)
+    list(APPEND props LABELS ${first_label})
   endif()
   if(A_ENV)
     list(APPEND props ENVIRONMENT "${A_ENV}")

@@ -14,6 +14,7 @@ DEB_PACKAGES=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev
   libtesseract-dev tesseract-ocr tesseract-ocr-eng
   libyaml-cpp-dev libsqlite3-dev sqlite3
+  postgresql libpq-dev          # PostgresMapStore and its integration test (a real server)
   libgtest-dev libgmock-dev libbenchmark-dev
   prometheus-cpp-dev
   fonts-dejavu-core fonts-dejavu-extra

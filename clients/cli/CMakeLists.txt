@@ -5,7 +5,20 @@ signmap_cc_library(
   HDRS args.h sim_commands.h
   DEPS signmap::sim absl::strings absl::str_format absl::statusor opencv_imgcodecs
 )
-signmap_cc_binary(NAME signmap_cli OUTPUT_NAME signmap SRCS main.cc DEPS signmap::cli_commands)
+# `signmap map …`: reads map stores directly (SQLite file or PostgreSQL URL).
+signmap_cc_library(
+  NAME map_cli_commands
+  SRCS map_commands.cc
+  HDRS map_commands.h
+  DEPS signmap::cli_commands signmap::map_store_factory signmap::semantic_map_exports
+)
+signmap_cc_binary(NAME signmap_cli OUTPUT_NAME signmap SRCS main.cc
+                  DEPS signmap::cli_commands signmap::map_cli_commands)
 
 signmap_cc_test(NAME cli_test SRCS cli_test.cc DEPS signmap::cli_commands opencv_imgcodecs LABELS cli sim)
 add_dependencies(cli_test signmap_cli)
+
+# Fills an SQLite store through SemanticMap and exports every format.
+signmap_cc_test(NAME map_cli_test SRCS map_cli_test.cc
+                DEPS signmap::semantic_map signmap::datasets opencv_imgcodecs LABELS cli)
+add_dependencies(map_cli_test signmap_cli)

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "clients/cli/args.h"
+#include "clients/cli/map_commands.h"
 #include "clients/cli/sim_commands.h"
 
 namespace {
@@ -12,8 +13,10 @@ namespace {
 void Usage(std::ostream& os) {
   os << "usage: signmap <group> <command> [flags]\n\n"
         "groups:\n"
-        "  sim     the embedded simulator: worlds, renders, recorded data sets\n\n"
-     << signmap::cli::SimUsage();
+        "  sim     the embedded simulator: worlds, renders, recorded data sets\n"
+        "  map     map stores: export grids, GeoJSON, trajectories, point clouds, pictures\n\n"
+     << signmap::cli::SimUsage() << "\n"
+     << signmap::cli::MapUsage();
 }
 
 }  // namespace
@@ -31,6 +34,9 @@ int main(int argc, char** argv) {
   }
   if (group == "sim") {
     return signmap::cli::RunSim({args.begin() + 1, args.end()}, std::cout, std::cerr);
+  }
+  if (group == "map") {
+    return signmap::cli::RunMap({args.begin() + 1, args.end()}, std::cout, std::cerr);
   }
   std::cerr << "signmap: unknown command group \"" << group << "\"\n\n";
   Usage(std::cerr);

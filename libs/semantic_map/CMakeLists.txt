@@ -36,3 +36,49 @@ signmap_cc_binary(
   SRCS map_bench.cc
   DEPS signmap::semantic_map
 )
+
+# signmap::semantic_map_postgres — PostgresMapStore over libpq (Debian
+# libpq-dev), for map-services running as several replicas.
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
+signmap_cc_library(
+  NAME semantic_map_postgres
+  SRCS pg_conn.cc postgres_map_store.cc postgres_map_store_layers.cc
+  HDRS pg_conn.h postgres_map_store.h postgres_store_internal.h
+  DEPS signmap::semantic_map PkgConfig::LIBPQ absl::status absl::statusor absl::strings
+       absl::str_format absl::synchronization
+)
+
+# signmap::map_store_factory — OpenMapStore("postgresql://…" or a file path).
+signmap_cc_library(
+  NAME map_store_factory
+  SRCS map_store_factory.cc
+  HDRS map_store_factory.h
+  DEPS signmap::semantic_map signmap::semantic_map_postgres
+)
+
+# Starts a real PostgreSQL 15 server (Debian's postgresql package; run
+# scripts/setup.sh) and runs the conformance suite and replica tests on it.
+signmap_cc_test(
+  NAME semantic_map_postgres_test
+  SRCS map_store_conformance.cc postgres_map_store_test.cc postgres_test_server.cc
+  DEPS signmap::map_store_factory
+  LABELS integration postgres
+  TIMEOUT 300
+)
+
+# signmap::semantic_map_exports — map_server PGM+YAML, GeoJSON, TUM, PCD and
+# a PNG picture of a map (issue 4 "Exports and pictures").
+signmap_cc_library(
+  NAME semantic_map_exports
+  SRCS exports.cc map_render.cc
+  HDRS exports.h
+  DEPS signmap::semantic_map signmap::datasets opencv_core opencv_imgproc opencv_imgcodecs
+       opencv_freetype absl::status absl::statusor absl::strings absl::str_format
+)
+
+signmap_cc_test(
+  NAME semantic_map_exports_test
+  SRCS exports_test.cc
+  DEPS signmap::semantic_map_exports
+  LABELS unit
+)

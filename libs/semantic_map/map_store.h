@@ -1,8 +1,10 @@
 // MapStore — the persistence interface of the semantic map.
 //
 // One interface, several engines: SqliteMapStore (sqlite_map_store.h, the
-// default: one file) and, later, a PostgreSQL store for replicated services.
-// The conformance suite in map_store_conformance.h runs against any of them.
+// default: one file) and PostgresMapStore (postgres_map_store.h, for
+// replicated services); OpenMapStore (map_store_factory.h) picks one from a
+// path or URL. The conformance suite in map_store_conformance.h runs against
+// each of them.
 //
 // Contract shared by every implementation:
 //   * Each method is atomic: a batch is written in one transaction, entirely

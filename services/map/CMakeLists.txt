@@ -11,7 +11,7 @@ signmap_cc_library(
 signmap_cc_binary(
   NAME signmap-map-service
   SRCS main.cc
-  DEPS signmap::map_service_lib signmap::server_runtime
+  DEPS signmap::map_service_lib signmap::map_store_factory signmap::server_runtime
 )
 
 # In-process: the service on a ServiceHost with an OS-chosen port, called over

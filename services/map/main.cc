@@ -1,8 +1,11 @@
-// signmap-map-service — serves signmap.v1.MapService over a SQLite file.
+// signmap-map-service — serves signmap.v1.MapService over a SQLite file or,
+// for several replicas, a PostgreSQL database.
 //
 //   signmap-map-service --db_path /var/lib/signmap/map.db --listen_address 0.0.0.0:50053
+//   signmap-map-service --db_url postgresql://signmap@db:5432/signmap
 //
-// Every flag has an environment mirror (SIGNMAP_DB_PATH, SIGNMAP_LISTEN_ADDRESS,
+// --db_url, when set, wins over --db_path. Every flag has an environment
+// mirror (SIGNMAP_DB_URL, SIGNMAP_DB_PATH, SIGNMAP_LISTEN_ADDRESS,
 // …; see --help). SIGTERM/SIGINT shut down gracefully. Exit codes: 0 after a
 // clean shutdown, 1 for bad flags, 2 when the database cannot be opened
 // (including a failed integrity check), 3 when the server cannot start.
@@ -13,6 +16,8 @@
 #include <memory>
 
 #include "absl/strings/str_cat.h"
+#include "libs/semantic_map/map_store_factory.h"
+#include "libs/semantic_map/postgres_map_store.h"
 #include "libs/semantic_map/semantic_map.h"
 #include "libs/semantic_map/sqlite_map_store.h"
 #include "services/map/map_service.h"
@@ -34,6 +39,16 @@ bool WritePortFile(const std::string& path, int port) {
   return ok && std::rename(tmp.c_str(), path.c_str()) == 0;
 }
 
+// The URL with any password replaced by "***", for logs.
+std::string RedactUrl(const std::string& url) {
+  const size_t scheme = url.find("://");
+  const size_t at = url.find('@');
+  if (scheme == std::string::npos || at == std::string::npos) return url;
+  const size_t colon = url.find(':', scheme + 3);
+  if (colon == std::string::npos || colon > at) return url;
+  return url.substr(0, colon + 1) + "***" + url.substr(at);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -44,13 +59,18 @@ int main(int argc, char** argv) {
   server.listen_address = "0.0.0.0:50053";
   sm::SqliteMapStoreOptions store_options;
   store_options.path = "signmap-map.db";
+  std::string db_url;
   sm::SemanticMapOptions map_options;
   std::string port_file;
 
-  rt::FlagSet flags("signmap-map-service",
-                    "The semantic map: text landmarks, search, topology, grids (SQLite).");
+  rt::FlagSet flags(
+      "signmap-map-service",
+      "The semantic map: text landmarks, search, topology, grids (SQLite or PostgreSQL).");
   rt::RegisterServerFlags(&flags, &server);
   flags.AddString("db_path", &store_options.path, "SQLite database file (created if missing).");
+  flags.AddString("db_url", &db_url,
+                  "PostgreSQL URL (postgresql://user@host:port/db); wins over --db_path. "
+                  "Put the password in ~/.pgpass or PGPASSWORD.");
   flags.AddBool("check_integrity", &store_options.check_integrity,
                 "Run PRAGMA integrity_check at start; refuse a corrupt file.");
   flags.AddInt("max_batch_size", &map_options.max_batch_size, "Most items per batch write.");
@@ -77,11 +97,19 @@ int main(int argc, char** argv) {
     log.Error("invalid options", {{"error", std::string(s.message())}});
     return 1;
   }
-  absl::StatusOr<std::unique_ptr<sm::SqliteMapStore>> store =
-      sm::SqliteMapStore::Open(store_options);
+  const bool postgres = !db_url.empty();
+  const std::string db_target = postgres ? RedactUrl(db_url) : store_options.path;
+  if (postgres && !sm::IsPostgresUrl(db_url)) {
+    log.Error("invalid options", {{"error", "--db_url must start with postgresql://"}});
+    return 1;
+  }
+  sm::OpenMapStoreOptions open_options;
+  open_options.check_integrity = store_options.check_integrity;
+  absl::StatusOr<std::unique_ptr<sm::MapStore>> store =
+      sm::OpenMapStore(postgres ? db_url : store_options.path, open_options);
   if (!store.ok()) {
     log.Error("cannot open the database",
-              {{"db_path", store_options.path}, {"error", store.status().ToString()}});
+              {{"db", db_target}, {"error", store.status().ToString()}});
     return 2;
   }
   absl::StatusOr<std::unique_ptr<sm::SemanticMap>> map =
@@ -99,8 +127,10 @@ int main(int argc, char** argv) {
     return 3;
   }
   log.Info("map database open",
-           {{"db_path", store_options.path},
-            {"schema_version", absl::StrCat(sm::SqliteMapStore::SchemaVersion())},
+           {{"db", db_target},
+            {"engine", postgres ? "postgresql" : "sqlite"},
+            {"schema_version", absl::StrCat(postgres ? sm::PostgresMapStore::SchemaVersion()
+                                                     : sm::SqliteMapStore::SchemaVersion())},
             {"port", absl::StrCat(host.port())}});
   if (!port_file.empty() && !WritePortFile(port_file, host.port())) {
     log.Error("cannot write the port file", {{"port_file", port_file}});
