@@ -15,6 +15,16 @@ signmap_cc_library(
 signmap_cc_binary(NAME signmap_cli OUTPUT_NAME signmap SRCS main.cc
                   DEPS signmap::cli_commands signmap::map_cli_commands)
 
+# `signmap eval …` (libs/eval), a library of its own so the other command groups do not link
+# the OCR engines.
+signmap_cc_library(
+  NAME cli_eval_commands
+  SRCS eval_commands.cc
+  HDRS eval_commands.h
+  DEPS signmap::cli_commands signmap::eval absl::strings absl::str_format
+)
+target_link_libraries(signmap_cli PRIVATE signmap::cli_eval_commands)
+
 signmap_cc_test(NAME cli_test SRCS cli_test.cc DEPS signmap::cli_commands opencv_imgcodecs LABELS cli sim)
 add_dependencies(cli_test signmap_cli)
 

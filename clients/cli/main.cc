@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "clients/cli/args.h"
+#include "clients/cli/eval_commands.h"
 #include "clients/cli/map_commands.h"
 #include "clients/cli/sim_commands.h"
 
@@ -14,8 +15,10 @@ void Usage(std::ostream& os) {
   os << "usage: signmap <group> <command> [flags]\n\n"
         "groups:\n"
         "  sim     the embedded simulator: worlds, renders, recorded data sets\n"
+        "  eval    evaluations that reproduce the papers' tables\n"
         "  map     map stores: export grids, GeoJSON, trajectories, point clouds, pictures\n\n"
      << signmap::cli::SimUsage() << "\n"
+     << signmap::cli::EvalUsage() << "\n"
      << signmap::cli::MapUsage();
 }
 
@@ -34,6 +37,9 @@ int main(int argc, char** argv) {
   }
   if (group == "sim") {
     return signmap::cli::RunSim({args.begin() + 1, args.end()}, std::cout, std::cerr);
+  }
+  if (group == "eval") {
+    return signmap::cli::RunEval({args.begin() + 1, args.end()}, std::cout, std::cerr);
   }
   if (group == "map") {
     return signmap::cli::RunMap({args.begin() + 1, args.end()}, std::cout, std::cerr);
