@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <unistd.h>
+
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -26,7 +28,9 @@ const std::string kSignmap = std::string(SIGNMAP_BINARY_DIR) + "/bin/signmap";
 
 // Runs the CLI; returns the exit code, stdout in *out, stderr in *err.
 int RunCli(const std::string& args, std::string* out = nullptr, std::string* err = nullptr) {
-  const std::string log = ::testing::TempDir() + "/map_cli_stdout.txt";
+  // CTest runs each test in its own process, in parallel: keep files per process.
+  const std::string log =
+      ::testing::TempDir() + "/map_cli_stdout_" + std::to_string(::getpid()) + ".txt";
   const std::string cmd = kSignmap + " " + args + " > " + log + " 2> " + log + ".err";
   const int rc = std::system(cmd.c_str());
   auto slurp = [](const std::string& path) {
@@ -61,7 +65,7 @@ int Count(const std::string& haystack, const std::string& needle) {
 class MapExportCliTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::string(::testing::TempDir() + "/map_cli");
+    dir_ = new std::string(::testing::TempDir() + "/map_cli_" + std::to_string(::getpid()));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
     db_ = new std::string(*dir_ + "/map.db");
