@@ -81,15 +81,12 @@ absl::StatusOr<LocalizationUpdate> LaserLocalizer::AddScan(const LaserScan& scan
   const Pose2D& T_bl = options_.T_base_laser;
   LocalizationUpdate update;
   Pose2D T_map_base = T_map_odom * T_odom_base;
-  const std::vector<Eigen::Vector2d> points = ScanToPoints(scan, options_.max_match_range_m);
-  if (points.size() >= 3) {
-    absl::StatusOr<ScanMatchResult> match = matcher_->Match(field_, points, T_map_base * T_bl);
-    if (match.ok()) {
-      update.match = *match;
-      if (match->score >= options_.min_match_score && match->score >= 0.9 * match->prior_score) {
-        T_map_base = match->T_map_laser * T_bl.Inverse();
-        update.matched = true;
-      }
+  if (std::optional<ScanMatchResult> match =
+          MatchScan(*matcher_, field_, scan, options_.max_match_range_m, T_map_base * T_bl)) {
+    update.match = *match;
+    if (AcceptMatch(*match, options_.min_match_score)) {
+      T_map_base = match->T_map_laser * T_bl.Inverse();
+      update.matched = true;
     }
   }
   T_map_base_ = T_map_base;

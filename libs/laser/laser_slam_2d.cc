@@ -56,16 +56,13 @@ absl::StatusOr<SlamUpdate> LaserSlam2D::AddScan(const LaserScan& scan, const Pos
   const Pose2D& T_bl = options_.T_base_laser;
   Pose2D T_map_base = T_map_odom_ * T_odom_base;
   if (num_scans_ > 0 && field_.num_cells() > 0) {
-    const std::vector<Eigen::Vector2d> points = ScanToPoints(scan, options_.max_match_range_m);
-    if (points.size() >= 3) {
-      absl::StatusOr<ScanMatchResult> match = matcher_->Match(field_, points, T_map_base * T_bl);
-      if (match.ok()) {
-        update.match = *match;
-        if (match->score >= options_.min_match_score && match->score >= 0.9 * match->prior_score) {
-          T_map_base = match->T_map_laser * T_bl.Inverse();
-          update.matched = true;
-          ++num_matched_;
-        }
+    if (std::optional<ScanMatchResult> match =
+            MatchScan(*matcher_, field_, scan, options_.max_match_range_m, T_map_base * T_bl)) {
+      update.match = *match;
+      if (AcceptMatch(*match, options_.min_match_score)) {
+        T_map_base = match->T_map_laser * T_bl.Inverse();
+        update.matched = true;
+        ++num_matched_;
       }
     }
   }

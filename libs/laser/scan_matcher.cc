@@ -291,4 +291,14 @@ absl::StatusOr<ScanMatchResult> CorrelativeScanMatcher::Match(
   return result;
 }
 
+std::optional<ScanMatchResult> MatchScan(const ScanMatcher& matcher, const LikelihoodField& field,
+                                         const LaserScan& scan, double max_range_m,
+                                         const Pose2D& prior_T_map_laser) {
+  const std::vector<Eigen::Vector2d> points = ScanToPoints(scan, max_range_m);
+  if (points.size() < 3) return std::nullopt;
+  absl::StatusOr<ScanMatchResult> match = matcher.Match(field, points, prior_T_map_laser);
+  if (!match.ok()) return std::nullopt;
+  return *match;
+}
+
 }  // namespace signmap::laser

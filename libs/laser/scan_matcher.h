@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -71,6 +72,13 @@ struct ScanMatchResult {
   int num_points = 0;  // points used after filtering
 };
 
+// Whether `match` should replace the prior pose, the rule LaserSlam2D and
+// LaserLocalizer share: its score reaches `min_score` and is not much worse
+// than the score at the prior (at least 90 % of prior_score).
+inline bool AcceptMatch(const ScanMatchResult& match, double min_score) {
+  return match.score >= min_score && match.score >= 0.9 * match.prior_score;
+}
+
 // Aligns a scan to a map. Implementations: CorrelativeScanMatcher here; an
 // ICP (PCL) matcher would fit the same interface.
 class ScanMatcher {
@@ -83,6 +91,14 @@ class ScanMatcher {
                                                 const std::vector<Eigen::Vector2d>& points_laser,
                                                 const Pose2D& prior_T_map_laser) const = 0;
 };
+
+// Matches `scan`'s returns up to `max_range_m` (ScanToPoints) against
+// `field` from `prior_T_map_laser`, as LaserSlam2D and LaserLocalizer do per
+// scan. std::nullopt when fewer than 3 points remain or the matcher fails
+// (the caller then trusts odometry).
+std::optional<ScanMatchResult> MatchScan(const ScanMatcher& matcher, const LikelihoodField& field,
+                                         const LaserScan& scan, double max_range_m,
+                                         const Pose2D& prior_T_map_laser);
 
 struct CorrelativeScanMatcherOptions {
   double linear_window_m = 0.3;                    // search ± this in x and y around the prior

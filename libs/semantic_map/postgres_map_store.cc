@@ -262,10 +262,8 @@ absl::StatusOr<int64_t> PostgresMapStore::WriteLandmarks(
   }
   int64_t inserted = 0;
   RETURN_IF_ERROR(InsertRows(
-      conn_.get(),
-      "INSERT INTO text_landmarks (map_id, id, text, kind, x, y, z, nx, ny, nz, confidence_sum, "
-      "observation_count, first_us, last_us, observation_ids)",
-      15, unique.size(),
+      conn_.get(), absl::StrCat("INSERT INTO text_landmarks (", kLandmarkInsertColumns, ")"),
+      ColumnCount(kLandmarkInsertColumns), unique.size(),
       "ON CONFLICT (map_id, id) DO UPDATE SET text = EXCLUDED.text, kind = EXCLUDED.kind, "
       "x = EXCLUDED.x, y = EXCLUDED.y, z = EXCLUDED.z, nx = EXCLUDED.nx, ny = EXCLUDED.ny, "
       "nz = EXCLUDED.nz, confidence_sum = EXCLUDED.confidence_sum, "
@@ -273,15 +271,7 @@ absl::StatusOr<int64_t> PostgresMapStore::WriteLandmarks(
       "last_us = EXCLUDED.last_us, observation_ids = EXCLUDED.observation_ids "
       // xmax = 0 only for a freshly inserted row version.
       "RETURNING (xmax = 0)",
-      "write landmarks",
-      [&](size_t i, Params& p) {
-        const TextLandmark& l = *unique[i];
-        p.Text(map_id).Int(l.id).Text(l.text).Int(static_cast<int64_t>(l.kind));
-        for (int k = 0; k < 3; ++k) p.Double(l.position_m[k]);
-        for (int k = 0; k < 3; ++k) p.Double(l.normal[k]);
-        p.Double(l.confidence_sum).Int(l.observation_count);
-        p.Int(Micros(l.first_seen_time)).Int(Micros(l.last_seen_time)).IntArray(l.observation_ids);
-      },
+      "write landmarks", [&](size_t i, Params& p) { BindLandmark(map_id, *unique[i], p); },
       [&](const Result& r) {
         for (int i = 0; i < r.rows(); ++i) inserted += r.Bool(i, 0) ? 1 : 0;
       }));
@@ -302,20 +292,9 @@ absl::StatusOr<BatchWriteResult> PostgresMapStore::AddTextObservations(
   std::vector<TextObservation> stored = observations;
   BatchWriteResult result;
   RETURN_IF_ERROR(InsertRows(
-      conn_.get(),
-      "INSERT INTO text_observations (map_id, text, confidence, cam_x, cam_y, cam_z, cam_qw, "
-      "cam_qx, cam_qy, cam_qz, x, y, z, nx, ny, nz, keyframe_id, observe_us)",
-      18, stored.size(), "RETURNING id", "add observations",
-      [&](size_t i, Params& p) {
-        const TextObservation& o = stored[i];
-        const Eigen::Quaterniond& q = o.camera_pose.orientation;
-        p.Text(map_id).Text(o.text).Double(o.confidence);
-        for (int k = 0; k < 3; ++k) p.Double(o.camera_pose.position_m[k]);
-        p.Double(q.w()).Double(q.x()).Double(q.y()).Double(q.z());
-        for (int k = 0; k < 3; ++k) p.Double(o.position_m[k]);
-        for (int k = 0; k < 3; ++k) p.Double(o.normal[k]);
-        p.Int(o.source_keyframe_id).Int(Micros(o.observe_time));
-      },
+      conn_.get(), absl::StrCat("INSERT INTO text_observations (", kObservationInsertColumns, ")"),
+      ColumnCount(kObservationInsertColumns), stored.size(), "RETURNING id", "add observations",
+      [&](size_t i, Params& p) { BindObservation(map_id, stored[i], p); },
       [&](const Result& r) {
         // The identity is drawn row by row in VALUES order, so the ids
         // ascend in request order; sorting does not rely on RETURNING order.
@@ -361,10 +340,7 @@ absl::StatusOr<Page<TextObservation>> PostgresMapStore::ListTextObservations(
                                " FROM text_observations WHERE map_id = $1 AND id > $2 ORDER BY "
                                "id LIMIT $3"),
                   Params().Text(map_id).Int(after).Int(Limit(page)), "list observations"));
-  std::vector<TextObservation> items;
-  items.reserve(r.rows());
-  for (int i = 0; i < r.rows(); ++i) items.push_back(ReadObservation(PgRow{r, i}));
-  return FinishPage(std::move(items), page, scope, [](const TextObservation& o) { return o.id; });
+  return ReadIdPage<TextObservation>(r, page, scope, ReadObservation<PgRow>);
 }
 
 absl::StatusOr<Page<TextLandmark>> PostgresMapStore::ListTextLandmarks(absl::string_view map_id,
@@ -379,13 +355,11 @@ absl::StatusOr<Page<TextLandmark>> PostgresMapStore::ListTextLandmarks(absl::str
                                ", observation_ids FROM text_landmarks WHERE map_id = $1 AND id > "
                                "$2 ORDER BY id LIMIT $3"),
                   Params().Text(map_id).Int(after).Int(Limit(page)), "list landmarks"));
-  std::vector<TextLandmark> items;
-  items.reserve(r.rows());
-  for (int i = 0; i < r.rows(); ++i) {
-    TextLandmark& l = items.emplace_back(ReadLandmark(PgRow{r, i}));
-    l.observation_ids = r.IntArray(i, kLandmarkColumnCount);
-  }
-  return FinishPage(std::move(items), page, scope, [](const TextLandmark& l) { return l.id; });
+  return ReadIdPage<TextLandmark>(r, page, scope, [](const PgRow& row) {
+    TextLandmark l = ReadLandmark(row);
+    l.observation_ids = row.result.IntArray(row.row, kLandmarkColumnCount);
+    return l;
+  });
 }
 
 absl::Status PostgresMapStore::ReplaceTextLandmarks(absl::string_view map_id,

@@ -14,8 +14,8 @@
 #include "libs/common/status_macros.h"
 #include "libs/semantic_map/map_types.h"
 #include "libs/semantic_map/page_token.h"
-#include "libs/semantic_map/store_rows.h"
 #include "libs/semantic_map/pg_conn.h"
+#include "libs/semantic_map/store_rows.h"
 
 namespace signmap::semantic_map::pg_internal {
 
@@ -29,7 +29,19 @@ struct PgRow {
   int64_t Int(int col) const { return result.Int(row, col); }
   double Double(int col) const { return result.Double(row, col); }
   std::string Text(int col) const { return result.Text(row, col); }
+  std::string Blob(int col) const { return result.Bytes(row, col); }
 };
+
+// The page of id-keyed items (T has an `id`) in `result` (one page's query,
+// store_rows.h Limit), each made by `read(const PgRow&)`.
+template <typename T, typename ReadFn>
+Page<T> ReadIdPage(const pg::Result& result, const PageRequest& page, absl::string_view scope,
+                   ReadFn read) {
+  std::vector<T> items;
+  items.reserve(result.rows());
+  for (int i = 0; i < result.rows(); ++i) items.push_back(read(PgRow{result, i}));
+  return FinishPage(std::move(items), page, scope, [](const T& item) { return item.id; });
+}
 
 // Runs "<head> VALUES (…), (…) <tail>" for rows [0, n) in chunks that stay
 // far below PostgreSQL's 65,535 parameters per statement: one round trip per

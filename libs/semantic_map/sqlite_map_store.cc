@@ -256,16 +256,12 @@ absl::Status SqliteMapStore::WriteLandmark(absl::string_view map_id, const TextL
   exists->BindText(1, map_id).Bind(2, l.id);
   ASSIGN_OR_RETURN(const bool found, exists->Step());
   *inserted = !found;
-  ASSIGN_OR_RETURN(
-      auto s, db_->Prepare("INSERT OR REPLACE INTO text_landmarks (map_id, id, text, kind, x, y, "
-                           "z, nx, ny, nz, confidence_sum, observation_count, first_us, "
-                           "last_us, observation_ids) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                           "?, ?, ?, ?)"));
-  s->BindText(1, map_id).Bind(2, l.id).BindText(3, l.text).Bind(4, static_cast<int64_t>(l.kind));
-  for (int k = 0; k < 3; ++k) s->Bind(5 + k, l.position_m[k]).Bind(8 + k, l.normal[k]);
-  s->Bind(11, l.confidence_sum).Bind(12, l.observation_count);
-  s->Bind(13, Micros(l.first_seen_time)).Bind(14, Micros(l.last_seen_time));
-  s->BindBlob(15, PackInt64s(l.observation_ids));
+  static const std::string kSql =
+      absl::StrCat("INSERT OR REPLACE INTO text_landmarks (", kLandmarkInsertColumns, ") VALUES ",
+                   RowPlaceholders(ColumnCount(kLandmarkInsertColumns)));
+  ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
+  StmtValues values(s.get());
+  BindLandmark(map_id, l, values);
   return s->Run();
 }
 
@@ -282,20 +278,13 @@ absl::StatusOr<BatchWriteResult> SqliteMapStore::AddTextObservations(
 
   std::vector<TextObservation> stored = observations;
   BatchWriteResult result;
-  ASSIGN_OR_RETURN(
-      auto s, db_->Prepare("INSERT INTO text_observations (map_id, text, confidence, cam_x, "
-                           "cam_y, cam_z, cam_qw, cam_qx, cam_qy, cam_qz, x, y, z, nx, ny, nz, "
-                           "keyframe_id, observe_us) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                           "?, ?, ?, ?, ?, ?)"));
+  static const std::string kInsert =
+      absl::StrCat("INSERT INTO text_observations (", kObservationInsertColumns, ") VALUES ",
+                   RowPlaceholders(ColumnCount(kObservationInsertColumns)));
+  ASSIGN_OR_RETURN(auto s, db_->Prepare(kInsert.c_str()));
   for (TextObservation& o : stored) {
-    s->BindText(1, map_id).BindText(2, o.text).Bind(3, o.confidence);
-    const Eigen::Quaterniond& q = o.camera_pose.orientation;
-    for (int k = 0; k < 3; ++k) {
-      s->Bind(4 + k, o.camera_pose.position_m[k]).Bind(11 + k, o.position_m[k]);
-      s->Bind(14 + k, o.normal[k]);
-    }
-    s->Bind(7, q.w()).Bind(8, q.x()).Bind(9, q.y()).Bind(10, q.z());
-    s->Bind(17, o.source_keyframe_id).Bind(18, Micros(o.observe_time));
+    StmtValues values(s.get());
+    BindObservation(map_id, o, values);
     RETURN_IF_ERROR(s->Run());
     s->Reset();
     o.id = sqlite3_last_insert_rowid(db_->handle());
@@ -338,13 +327,7 @@ absl::StatusOr<Page<TextObservation>> SqliteMapStore::ListTextObservations(
                    " FROM text_observations WHERE map_id = ? AND id > ? ORDER BY id LIMIT ?");
   ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
   s->BindText(1, map_id).Bind(2, after).Bind(3, Limit(page));
-  std::vector<TextObservation> items;
-  while (true) {
-    ASSIGN_OR_RETURN(const bool row, s->Step());
-    if (!row) break;
-    items.push_back(ReadObservation(*s));
-  }
-  return FinishPage(std::move(items), page, scope, [](const TextObservation& o) { return o.id; });
+  return ReadIdPage<TextObservation>(s.get(), page, scope, ReadObservation<Stmt>);
 }
 
 absl::StatusOr<Page<TextLandmark>> SqliteMapStore::ListTextLandmarks(absl::string_view map_id,
@@ -359,14 +342,11 @@ absl::StatusOr<Page<TextLandmark>> SqliteMapStore::ListTextLandmarks(absl::strin
                    "LIMIT ?");
   ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
   s->BindText(1, map_id).Bind(2, after).Bind(3, Limit(page));
-  std::vector<TextLandmark> items;
-  while (true) {
-    ASSIGN_OR_RETURN(const bool row, s->Step());
-    if (!row) break;
-    TextLandmark& l = items.emplace_back(ReadLandmark(*s));
-    l.observation_ids = UnpackInt64s(s->Blob(kLandmarkColumnCount));
-  }
-  return FinishPage(std::move(items), page, scope, [](const TextLandmark& l) { return l.id; });
+  return ReadIdPage<TextLandmark>(s.get(), page, scope, [](const Stmt& row) {
+    TextLandmark l = ReadLandmark(row);
+    l.observation_ids = UnpackInt64s(row.Blob(kLandmarkColumnCount));
+    return l;
+  });
 }
 
 absl::Status SqliteMapStore::ReplaceTextLandmarks(absl::string_view map_id,

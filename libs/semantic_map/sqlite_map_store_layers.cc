@@ -7,7 +7,6 @@
 
 namespace signmap::semantic_map {
 
-using sqlite::PackInt64s;
 using sqlite::Transaction;
 using sqlite::UnpackInt64s;
 using namespace sqlite_internal;  // NOLINT: internal helpers
@@ -22,16 +21,15 @@ absl::StatusOr<BatchWriteResult> SqliteMapStore::AddKeyframes(
   if (replay.has_value()) return *replay;
   BatchWriteResult result;
   {
-    ASSIGN_OR_RETURN(
-        auto s, db_->Prepare("INSERT INTO keyframes (map_id, id, stamp_us, x, y, z, qw, qx, qy, "
-                             "qz, bow, scene_label, scene_activity) VALUES (?, ?, ?, ?, ?, ?, ?, "
-                             "?, ?, ?, ?, ?, ?)"));
+    static const std::string kColumns =
+        absl::StrCat("map_id, ", kKeyframeColumns, ", bow, scene_label, scene_activity");
+    static const std::string kSql = absl::StrCat("INSERT INTO keyframes (", kColumns, ") VALUES ",
+                                                 RowPlaceholders(ColumnCount(kColumns.c_str())));
+    ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
     for (const Keyframe& k : keyframes) {
-      s->BindText(1, map_id).Bind(2, k.id).Bind(3, Micros(k.stamp));
-      for (int i = 0; i < 3; ++i) s->Bind(4 + i, k.pose.position_m[i]);
-      const Eigen::Quaterniond& q = k.pose.orientation;
-      s->Bind(7, q.w()).Bind(8, q.x()).Bind(9, q.y()).Bind(10, q.z());
-      s->BindBlob(11, PackBow(k.bow_vector)).BindText(12, k.scene_label).Bind(13, k.scene_activity);
+      StmtValues values(s.get());
+      BindKeyframePose(map_id, k, values);
+      values.Bytes(PackBow(k.bow_vector)).Text(k.scene_label).Double(k.scene_activity);
       const absl::Status status = s->Run();
       if (absl::IsAlreadyExists(status)) {
         return absl::AlreadyExistsError(absl::StrCat("keyframe ", k.id, " already exists"));
@@ -59,17 +57,14 @@ absl::StatusOr<Page<Keyframe>> SqliteMapStore::ListKeyframes(absl::string_view m
                    "ORDER BY id LIMIT ?");
   ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
   s->BindText(1, map_id).Bind(2, after).Bind(3, Limit(page));
-  std::vector<Keyframe> items;
-  while (true) {
-    ASSIGN_OR_RETURN(const bool row, s->Step());
-    if (!row) break;
-    Keyframe& k = items.emplace_back(ReadKeyframe(*s));
+  return ReadIdPage<Keyframe>(s.get(), page, scope, [](const sqlite::Stmt& row) {
+    Keyframe k = ReadKeyframe(row);
     constexpr int c = kKeyframeColumnCount;
-    k.bow_vector = UnpackBow(s->Blob(c));
-    k.scene_label = s->Text(c + 1);
-    k.scene_activity = s->Double(c + 2);
-  }
-  return FinishPage(std::move(items), page, scope, [](const Keyframe& k) { return k.id; });
+    k.bow_vector = UnpackBow(row.Blob(c));
+    k.scene_label = row.Text(c + 1);
+    k.scene_activity = row.Double(c + 2);
+    return k;
+  });
 }
 
 absl::StatusOr<BatchWriteResult> SqliteMapStore::AddMapPoints(absl::string_view map_id,
@@ -83,13 +78,13 @@ absl::StatusOr<BatchWriteResult> SqliteMapStore::AddMapPoints(absl::string_view 
   if (replay.has_value()) return *replay;
   BatchWriteResult result;
   {
-    ASSIGN_OR_RETURN(auto s,
-                     db_->Prepare("INSERT INTO map_points (map_id, id, x, y, z, "
-                                  "keyframe_ids, descriptor) VALUES (?, ?, ?, ?, ?, ?, ?)"));
+    static const std::string kSql =
+        absl::StrCat("INSERT INTO map_points (", kMapPointInsertColumns, ") VALUES ",
+                     RowPlaceholders(ColumnCount(kMapPointInsertColumns)));
+    ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
     for (const MapPoint& p : points) {
-      s->BindText(1, map_id).Bind(2, p.id).Bind(3, p.position_m.x()).Bind(4, p.position_m.y());
-      s->Bind(5, p.position_m.z()).BindBlob(6, PackInt64s(p.keyframe_ids));
-      s->BindBlob(7, p.descriptor);
+      StmtValues values(s.get());
+      BindMapPoint(map_id, p, values);
       const absl::Status status = s->Run();
       if (absl::IsAlreadyExists(status)) {
         return absl::AlreadyExistsError(absl::StrCat("map point ", p.id, " already exists"));
@@ -117,15 +112,12 @@ absl::StatusOr<Page<MapPoint>> SqliteMapStore::ListMapPoints(absl::string_view m
                    "BY id LIMIT ?");
   ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
   s->BindText(1, map_id).Bind(2, after).Bind(3, Limit(page));
-  std::vector<MapPoint> items;
-  while (true) {
-    ASSIGN_OR_RETURN(const bool row, s->Step());
-    if (!row) break;
-    MapPoint& p = items.emplace_back(ReadMapPoint(*s));
-    p.keyframe_ids = UnpackInt64s(s->Blob(kMapPointColumnCount));
-    p.descriptor = s->Blob(kMapPointColumnCount + 1);
-  }
-  return FinishPage(std::move(items), page, scope, [](const MapPoint& p) { return p.id; });
+  return ReadIdPage<MapPoint>(s.get(), page, scope, [](const sqlite::Stmt& row) {
+    MapPoint p = ReadMapPoint(row);
+    p.keyframe_ids = UnpackInt64s(row.Blob(kMapPointColumnCount));
+    p.descriptor = row.Blob(kMapPointColumnCount + 1);
+    return p;
+  });
 }
 
 absl::StatusOr<OccupancyGrid> SqliteMapStore::PutOccupancyGrid(absl::string_view map_id,
@@ -143,16 +135,12 @@ absl::StatusOr<OccupancyGrid> SqliteMapStore::PutOccupancyGrid(absl::string_view
   }
   out.update_time = FromMicros(Micros(now));
   {
-    ASSIGN_OR_RETURN(auto s,
-                     db_->Prepare("INSERT INTO occupancy_grids (map_id, version, width, height, "
-                                  "resolution_m, origin_x, origin_y, origin_yaw, cells, update_us) "
-                                  "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
-    s->BindText(1, map_id).Bind(2, out.version).Bind(3, int64_t{grid.width});
-    s->Bind(4, int64_t{grid.height}).Bind(5, grid.resolution_m).Bind(6, grid.origin.x_m);
-    s->Bind(7, grid.origin.y_m).Bind(8, grid.origin.yaw_rad);
-    s->BindBlob(
-        9, absl::string_view(reinterpret_cast<const char*>(grid.cells.data()), grid.cells.size()));
-    s->Bind(10, Micros(now));
+    static const std::string kSql =
+        absl::StrCat("INSERT INTO occupancy_grids (", kGridInsertColumns, ") VALUES ",
+                     RowPlaceholders(ColumnCount(kGridInsertColumns)));
+    ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
+    StmtValues values(s.get());
+    BindGrid(map_id, grid, out.version, now, values);
     RETURN_IF_ERROR(s->Run());
   }
   ASSIGN_OR_RETURN(auto u, db_->Prepare("UPDATE maps SET grid_version = ?, update_us = ? "
@@ -167,27 +155,15 @@ absl::StatusOr<OccupancyGrid> SqliteMapStore::GetOccupancyGrid(absl::string_view
                                                                int64_t version) {
   absl::MutexLock lock(&mu_);
   RETURN_IF_ERROR(CheckMapExists(map_id));
-  ASSIGN_OR_RETURN(
-      auto s, db_->Prepare("SELECT version, width, height, resolution_m, origin_x, origin_y, "
-                           "origin_yaw, cells, update_us FROM occupancy_grids WHERE map_id = ? "
-                           "AND (? = 0 OR version = ?) ORDER BY version DESC LIMIT 1"));
+  static const std::string kSql =
+      absl::StrCat("SELECT ", kGridColumns,
+                   " FROM occupancy_grids WHERE map_id = ? AND (? = 0 OR version = ?) ORDER BY "
+                   "version DESC LIMIT 1");
+  ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
   s->BindText(1, map_id).Bind(2, version).Bind(3, version);
   ASSIGN_OR_RETURN(const bool row, s->Step());
-  if (!row) {
-    return absl::NotFoundError(
-        version == 0 ? absl::StrCat("map '", map_id, "' has no grid")
-                     : absl::StrCat("map '", map_id, "' has no grid version ", version));
-  }
-  OccupancyGrid g;
-  g.version = s->Int(0);
-  g.width = static_cast<int32_t>(s->Int(1));
-  g.height = static_cast<int32_t>(s->Int(2));
-  g.resolution_m = s->Double(3);
-  g.origin = {s->Double(4), s->Double(5), s->Double(6)};
-  const std::string cells = s->Blob(7);
-  g.cells.assign(cells.begin(), cells.end());
-  g.update_time = FromMicros(s->Int(8));
-  return g;
+  if (!row) return GridNotFound(map_id, version);
+  return ReadGrid(*s);
 }
 
 absl::StatusOr<TopologicalGraph> SqliteMapStore::GetTopologicalGraph(absl::string_view map_id) {
@@ -202,21 +178,15 @@ absl::StatusOr<TopologicalGraph> SqliteMapStore::GetTopologicalGraph(absl::strin
     graph.build_time = FromMicros(s->Int(0));
   }
   {
-    ASSIGN_OR_RETURN(auto s, db_->Prepare("SELECT id, kind, place_type, x, y, keyframe_ids, "
-                                          "landmark_id, label FROM topo_nodes WHERE map_id = ? "
-                                          "ORDER BY id"));
+    static const std::string kSql =
+        absl::StrCat("SELECT ", kTopoNodeColumns, " FROM topo_nodes WHERE map_id = ? ORDER BY id");
+    ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
     s->BindText(1, map_id);
     while (true) {
       ASSIGN_OR_RETURN(const bool row, s->Step());
       if (!row) break;
-      TopoNode& n = graph.nodes.emplace_back();
-      n.id = s->Int(0);
-      n.kind = static_cast<TopoNodeKind>(s->Int(1));
-      n.place_type = static_cast<PlaceType>(s->Int(2));
-      n.position_m = {s->Double(3), s->Double(4)};
-      n.keyframe_ids = UnpackInt64s(s->Blob(5));
-      n.landmark_id = s->Int(6);
-      n.label = s->Text(7);
+      TopoNode& n = graph.nodes.emplace_back(ReadTopoNode(*s));
+      n.keyframe_ids = UnpackInt64s(s->Blob(kTopoNodeKeyframeIdsColumn));
     }
   }
   ASSIGN_OR_RETURN(auto s, db_->Prepare("SELECT from_id, to_id, length_m FROM topo_edges WHERE "
@@ -249,24 +219,25 @@ absl::Status SqliteMapStore::ReplaceTopologicalGraph(absl::string_view map_id,
     RETURN_IF_ERROR(s->Run());
   }
   {
-    ASSIGN_OR_RETURN(
-        auto s,
-        db_->Prepare("INSERT INTO topo_nodes (map_id, id, kind, place_type, x, y, "
-                     "keyframe_ids, landmark_id, label) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"));
+    static const std::string kSql =
+        absl::StrCat("INSERT INTO topo_nodes (", kTopoNodeInsertColumns, ") VALUES ",
+                     RowPlaceholders(ColumnCount(kTopoNodeInsertColumns)));
+    ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
     for (const TopoNode& n : graph.nodes) {
-      s->BindText(1, map_id).Bind(2, n.id).Bind(3, static_cast<int64_t>(n.kind));
-      s->Bind(4, static_cast<int64_t>(n.place_type)).Bind(5, n.position_m.x());
-      s->Bind(6, n.position_m.y()).BindBlob(7, PackInt64s(n.keyframe_ids));
-      s->Bind(8, n.landmark_id).BindText(9, n.label);
+      StmtValues values(s.get());
+      BindTopoNode(map_id, n, values);
       RETURN_IF_ERROR(s->Run());
       s->Reset();
     }
   }
   {
-    ASSIGN_OR_RETURN(auto s, db_->Prepare("INSERT OR REPLACE INTO topo_edges (map_id, from_id, "
-                                          "to_id, length_m) VALUES (?, ?, ?, ?)"));
+    static const std::string kSql =
+        absl::StrCat("INSERT OR REPLACE INTO topo_edges (", kTopoEdgeInsertColumns, ") VALUES ",
+                     RowPlaceholders(ColumnCount(kTopoEdgeInsertColumns)));
+    ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
     for (const TopoEdge& e : graph.edges) {
-      s->BindText(1, map_id).Bind(2, e.from_node_id).Bind(3, e.to_node_id).Bind(4, e.length_m);
+      StmtValues values(s.get());
+      BindTopoEdge(map_id, e, values);
       RETURN_IF_ERROR(s->Run());
       s->Reset();
     }

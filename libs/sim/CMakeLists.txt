@@ -34,9 +34,9 @@ signmap_cc_library(
 signmap_cc_library(
   NAME sim
   SRCS camera.cc camera_effects.cc camera_raster.cc camera_scene.cc plate_look.cc recorder.cc text_texture.cc
-       textures.cc viewpoints.cc
+       textures.cc texture_util.cc wall_texture.cc door_texture.cc viewpoints.cc
   HDRS camera.h camera_effects.h camera_raster.h camera_scene.h plate_look.h recorder.h text_texture.h
-       textures.h viewpoints.h
+       textures.h texture_util.h viewpoints.h
   DEPS signmap::sim_core yaml-cpp opencv_core opencv_imgproc opencv_imgcodecs opencv_freetype
        opencv_calib3d
 )

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "libs/common/status_macros.h"
 #include "libs/text/unicode.h"
 
 namespace signmap::text {
@@ -33,7 +34,7 @@ inline int DistanceFromEnd(int i, int n) { return std::min(i, n - 1 - i); }
 
 }  // namespace
 
-absl::Status AlignmentOptions::Validate() const {
+absl::Status ValidateScores(int match_score, int mismatch_score, int gap_score) {
   if (match_score <= 0) {
     return absl::InvalidArgumentError(absl::StrCat("match_score must be > 0, got ", match_score));
   }
@@ -44,6 +45,11 @@ absl::Status AlignmentOptions::Validate() const {
   if (gap_score > 0) {
     return absl::InvalidArgumentError(absl::StrCat("gap_score must be <= 0, got ", gap_score));
   }
+  return absl::OkStatus();
+}
+
+absl::Status AlignmentOptions::Validate() const {
+  RETURN_IF_ERROR(ValidateScores(match_score, mismatch_score, gap_score));
   if (end_gap_score > 0) {
     return absl::InvalidArgumentError(
         absl::StrCat("end_gap_score must be <= 0, got ", end_gap_score));

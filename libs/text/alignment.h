@@ -29,6 +29,11 @@
 
 namespace signmap::text {
 
+// The score checks every alignment here shares (AlignmentOptions and
+// search.h's SearchOptions): match_score > 0, mismatch_score < match_score,
+// gap_score <= 0. OK, or INVALID_ARGUMENT naming the first field out of range.
+absl::Status ValidateScores(int match_score, int mismatch_score, int gap_score);
+
 // Scores of the alignment. Scores are integers so that results, ties and the
 // merge threshold are exact and platform independent.
 struct AlignmentOptions {

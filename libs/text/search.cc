@@ -4,6 +4,8 @@
 #include <cstdint>
 
 #include "absl/strings/str_cat.h"
+#include "libs/common/status_macros.h"
+#include "libs/text/alignment.h"
 
 namespace signmap::text {
 namespace {
@@ -162,16 +164,7 @@ int LocalScore(const QueryProfile& profile, const char32_t* text, const uint8_t*
 }  // namespace
 
 absl::Status SearchOptions::Validate() const {
-  if (match_score <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("match_score must be > 0, got ", match_score));
-  }
-  if (mismatch_score >= match_score) {
-    return absl::InvalidArgumentError(absl::StrCat("mismatch_score must be < match_score (",
-                                                   match_score, "), got ", mismatch_score));
-  }
-  if (gap_score > 0) {
-    return absl::InvalidArgumentError(absl::StrCat("gap_score must be <= 0, got ", gap_score));
-  }
+  RETURN_IF_ERROR(ValidateScores(match_score, mismatch_score, gap_score));
   if (confusion_score < mismatch_score || confusion_score > match_score) {
     return absl::InvalidArgumentError(
         absl::StrCat("confusion_score must be in [mismatch_score, match_score] = [", mismatch_score,

@@ -9,11 +9,9 @@
 // …; see --help). SIGTERM/SIGINT shut down gracefully. Exit codes: 0 after a
 // clean shutdown, 1 for bad flags, 2 when the database cannot be opened
 // (including a failed integrity check), 3 when the server cannot start.
-#include <signal.h>
-
-#include <cstdio>
-#include <iostream>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "absl/strings/str_cat.h"
 #include "libs/semantic_map/map_store_factory.h"
@@ -23,21 +21,11 @@
 #include "services/map/map_service.h"
 #include "services/runtime/flags.h"
 #include "services/runtime/json_logger.h"
+#include "services/runtime/serve.h"
 #include "services/runtime/server_options.h"
 #include "services/runtime/service_host.h"
-#include "services/runtime/signal_watcher.h"
 
 namespace {
-
-// Writes the bound port to `path` atomically (temp file + rename), so a
-// supervisor or test using port 0 can find it.
-bool WritePortFile(const std::string& path, int port) {
-  const std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  if (f == nullptr) return false;
-  const bool ok = std::fprintf(f, "%d\n", port) > 0 && std::fclose(f) == 0;
-  return ok && std::rename(tmp.c_str(), path.c_str()) == 0;
-}
 
 // The URL with any password replaced by "***", for logs.
 std::string RedactUrl(const std::string& url) {
@@ -82,14 +70,9 @@ int main(int argc, char** argv) {
                "Score per end-gap character: 0 = paper 001's text (partial reads merge), "
                "-2 = its footnote 5.");
   flags.AddString("port_file", &port_file, "If set, the bound gRPC port is written here.");
-  const absl::Status parsed = flags.Parse(argc, argv);
-  if (flags.help_requested()) {
-    std::cout << flags.Usage();
-    return 0;
-  }
-  if (!parsed.ok()) {
-    std::cerr << "signmap-map-service: " << parsed.message() << "\n";
-    return 1;
+  if (std::optional<int> exit_code =
+          rt::ParseCommandLine(&flags, "signmap-map-service", argc, argv)) {
+    return *exit_code;
   }
 
   rt::JsonLogger log("map");
@@ -120,30 +103,17 @@ int main(int argc, char** argv) {
   }
   signmap::map_service::MapServiceImpl service(map->get());
 
-  rt::ServiceHost host(server, &log);
-  host.AddService(&service, signmap::v1::MapService::service_full_name());
-  if (absl::Status s = host.Start(); !s.ok()) {
-    log.Error("cannot start", {{"error", s.ToString()}});
-    return 3;
+  // Logged before ServiceHost::Start() (which then logs "serving" with the
+  // bound port), so apply --log_level now; Start() rejects a bad value.
+  if (absl::StatusOr<rt::LogLevel> level = rt::ParseLogLevel(server.log_level); level.ok()) {
+    log.set_min_level(*level);
   }
   log.Info("map database open",
            {{"db", db_target},
             {"engine", postgres ? "postgresql" : "sqlite"},
             {"schema_version", absl::StrCat(postgres ? sm::PostgresMapStore::SchemaVersion()
-                                                     : sm::SqliteMapStore::SchemaVersion())},
-            {"port", absl::StrCat(host.port())}});
-  if (!port_file.empty() && !WritePortFile(port_file, host.port())) {
-    log.Error("cannot write the port file", {{"port_file", port_file}});
-    host.Shutdown();
-    return 3;
-  }
-  absl::StatusOr<std::unique_ptr<rt::SignalWatcher>> watcher =
-      rt::SignalWatcher::Start({SIGTERM, SIGINT}, [&host](int) { host.Shutdown(); });
-  if (!watcher.ok()) {
-    log.Error("cannot watch signals", {{"error", watcher.status().ToString()}});
-    host.Shutdown();
-    return 3;
-  }
-  host.Wait();
-  return 0;
+                                                     : sm::SqliteMapStore::SchemaVersion())}});
+  rt::ServiceHost host(server, &log);
+  host.AddService(&service, signmap::v1::MapService::service_full_name());
+  return rt::ServeUntilSignal(&host, port_file, &log);
 }

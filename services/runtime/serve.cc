@@ -3,10 +3,25 @@
 #include <signal.h>
 
 #include <cstdio>
+#include <iostream>
 
 #include "services/runtime/signal_watcher.h"
 
 namespace signmap::runtime {
+
+std::optional<int> ParseCommandLine(FlagSet* flags, const std::string& program, int argc,
+                                    char** argv) {
+  const absl::Status parsed = flags->Parse(argc, argv);
+  if (flags->help_requested()) {
+    std::cout << flags->Usage();
+    return 0;
+  }
+  if (!parsed.ok()) {
+    std::cerr << program << ": " << parsed.message() << "\n";
+    return 1;
+  }
+  return std::nullopt;
+}
 
 bool WritePortFile(const std::string& path, int port) {
   const std::string tmp = path + ".tmp";

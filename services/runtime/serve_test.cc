@@ -1,5 +1,6 @@
 // ServeUntilSignal: starts the host, writes the port file, serves health
 // checks, and returns 0 after SIGTERM; 3 when the host cannot start.
+// ParseCommandLine: goes on, or the exit code for --help / a bad flag.
 #include "services/runtime/serve.h"
 
 #include <signal.h>
@@ -7,6 +8,8 @@
 
 #include <chrono>
 #include <fstream>
+#include <optional>
+#include <string>
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -54,6 +57,36 @@ TEST(ServeUntilSignalTest, ReturnsThreeWhenTheHostCannotStart) {
   options.listen_address = "not an address";
   ServiceHost host(options, &log);
   EXPECT_EQ(ServeUntilSignal(&host, "", &log), 3);
+}
+
+TEST(ParseCommandLineTest, GoesOnAfterGoodFlagsAndExitsOnHelpOrBadFlags) {
+  // ParseCommandLine reads the process environment, as a main does: the
+  // prefix names no variable that is set.
+  std::string port_file;
+  {
+    FlagSet flags("serve_test", "Test.", "SIGNMAP_SERVE_TEST_UNSET_");
+    flags.AddString("port_file", &port_file, "Port file.");
+    const char* argv[] = {"serve_test", "--port_file=/tmp/p"};
+    EXPECT_EQ(ParseCommandLine(&flags, "serve_test", 2, const_cast<char**>(argv)), std::nullopt);
+    EXPECT_EQ(port_file, "/tmp/p");
+  }
+  {
+    FlagSet flags("serve_test", "Test.", "SIGNMAP_SERVE_TEST_UNSET_");
+    flags.AddString("port_file", &port_file, "Port file.");
+    const char* argv[] = {"serve_test", "--help"};
+    ::testing::internal::CaptureStdout();
+    EXPECT_EQ(ParseCommandLine(&flags, "serve_test", 2, const_cast<char**>(argv)), 0);
+    EXPECT_NE(::testing::internal::GetCapturedStdout().find("port_file"), std::string::npos);
+  }
+  {
+    FlagSet flags("serve_test", "Test.", "SIGNMAP_SERVE_TEST_UNSET_");
+    const char* argv[] = {"serve_test", "--no_such_flag=1"};
+    ::testing::internal::CaptureStderr();
+    EXPECT_EQ(ParseCommandLine(&flags, "serve_test", 2, const_cast<char**>(argv)), 1);
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    EXPECT_EQ(err.rfind("serve_test: ", 0), 0u) << err;
+    EXPECT_NE(err.find("no_such_flag"), std::string::npos) << err;
+  }
 }
 
 TEST(WritePortFileTest, WritesAtomicallyAndFailsOnBadPath) {
