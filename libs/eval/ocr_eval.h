@@ -70,6 +70,9 @@ struct OcrEvalOptions {
   // --db_input_height_px), so the figures are what a user of the service gets.
   int db_input_width_px = 480;
   int db_input_height_px = 352;
+  // The DB detector's second look at plates the first pass missed
+  // (ocr::DbSecondLookOptions; on in the service, --db_second_look).
+  bool db_second_look = true;
   // Also run DB at 640x480 (detection row, DB 640x480 -> PP-OCR room-number
   // row; ~+190 ms CPU per frame). Ignored when the pipeline already uses 640x480.
   bool db_compare_640x480 = true;

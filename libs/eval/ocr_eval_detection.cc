@@ -22,11 +22,16 @@ absl::StatusOr<EvalEngines> CreateEvalEngines(const OcrEvalOptions& options,
   engine_options.recognizers = {"tesseract", "ppocr"};
   engine_options.detector_registry.db.input_width_px = options.db_input_width_px;
   engine_options.detector_registry.db.input_height_px = options.db_input_height_px;
+  engine_options.detector_registry.db.second_look.enabled = options.db_second_look;
   absl::StatusOr<ocr::OcrEngines> engines = ocr::CreateEngines(engine_options);
   if (!engines.ok()) return engines.status();
   if (const auto it = engines->detectors.find("db"); it != engines->detectors.end()) {
     if (const auto* db = dynamic_cast<const ocr::DbDetector*>(it->second.get())) {
       e.db_input_size = db->input_size();
+      e.db_config = absl::StrCat(e.db_input_size.width, "x", e.db_input_size.height);
+      if (const cv::Size look = db->second_look_input_size(); !look.empty()) {
+        absl::StrAppend(&e.db_config, " + second look ", look.width, "x", look.height);
+      }
     }
   }
   ocr::PipelineOptions pipeline_options;
@@ -53,6 +58,7 @@ absl::StatusOr<EvalEngines> CreateEvalEngines(const OcrEvalOptions& options,
         ocr::DetectorRegistryOptions large = registry;
         large.db.input_width_px = 640;
         large.db.input_height_px = 480;
+        large.db.second_look.enabled = false;  // the former configuration, as it was
         absl::StatusOr<std::unique_ptr<ocr::TextDetector>> d = ocr::CreateDetector("db", large);
         if (!d.ok()) return d.status();
         e.detectors.push_back({kDbLarge, std::move(*d)});

@@ -193,6 +193,7 @@ struct EvalEngines {
   std::unique_ptr<ocr::PpocrRecognizer> ppocr;
   std::vector<NamedDetector> detectors;  // the detection table, in order
   cv::Size db_input_size;                // of the pipeline's DB detector [px]
+  std::string db_config;                 // e.g. "480x352 + second look 224x160"
   bool cli = false;                      // the tesseract CLI baselines run
 };
 

@@ -43,7 +43,6 @@ void AppendData(const ReportContext& c, const SimTallies& t, const OcrEvalSummar
 }
 
 void AppendTable1(const ReportContext& c, SimTallies& t, OcrEvalSummary* summary, std::string* md) {
-  const cv::Size db = c.engines->db_input_size;
   absl::StrAppend(md,
                   "## Paper 000 Table 1 — average detected boxes per image\n\n"
                   "Boxes per frame on all door-area frames (hotel5 = the paper's hotel corridor). "
@@ -52,8 +51,10 @@ void AppendTable1(const ReportContext& c, SimTallies& t, OcrEvalSummary* summary
                   "has lines ≥ 6 px tall (the doorplate detector finds plates: against the true "
                   "plates). Detections mostly on a partly visible plate are ignored. Baseline: the "
                   "text lines of `tesseract frame.png - --psm 3` (TSV). `db` is the service's "
-                  "configuration (DB input ", db.width, "x", db.height, ", services/ocr defaults)",
-                  t.det_all.count(kDbLarge) ? "; `db_640x480` the same network at 640x480" : "",
+                  "configuration (DB input ", c.engines->db_config, ", services/ocr defaults)",
+                  t.det_all.count(kDbLarge)
+                      ? "; `db_640x480` the same network at 640x480 without the second look"
+                      : "",
                   ". Lines = detector boxes; blocks = the boxes grouped into plates as "
                   "ReadSigns groups lines (vertical gap ≤ 1.2 line heights, horizontal overlap).\n\n");
   const std::map<std::string, std::string> paper = {{"morph", "7.4"}, {"mser", "9.2"},
@@ -61,7 +62,7 @@ void AppendTable1(const ReportContext& c, SimTallies& t, OcrEvalSummary* summary
   const std::map<std::string, std::string> label = {
       {"morph", "Morphological"}, {"mser", "MSER"}, {"mser_nms", "MSER + NMS"},
       {"patch_lr", "Patch LR (paper 001)"}, {"doorplate", "Doorplate filter (paper 003)"},
-      {"db", absl::StrFormat("PP-OCRv4 DB (deep), %dx%d", db.width, db.height)},
+      {"db", absl::StrCat("PP-OCRv4 DB (deep), ", c.engines->db_config)},
       {kDbLarge, "PP-OCRv4 DB (deep), 640x480"}, {kCandidate, "Patch LR, retrained on sim frames"}};
   Table table{{"method", "paper 000", "signmap hotel5", "signmap office", "signmap all", "blocks hotel5",
                "blocks office", "precision", "recall", "F1", "P / R / F1 at IoU ≥ 0.3",
@@ -150,10 +151,9 @@ void AppendPatchLr(const ReportContext& c, SimTallies& t, std::string* md) {
 }
 
 void AppendTable2(const ReportContext& c, SimTallies& t, OcrEvalSummary* summary, std::string* md) {
-  const cv::Size db = c.engines->db_input_size;
   absl::StrAppend(md,
                   "## Paper 000 Table 2 — room numbers read exactly (hotel5)\n\n"
-                  "Digits-only reading. End to end: DB detector (", db.width, "x", db.height,
+                  "Digits-only reading. End to end: DB detector (", c.engines->db_config,
                   ") → rectify (quiet zone 0.15 × height) → "
                   "recognizer on every DB box; the frame's reading is its most confident non-empty "
                   "line and is right when it equals the plate's number (\"any line\" = some line "
@@ -214,7 +214,6 @@ void AppendTable2(const ReportContext& c, SimTallies& t, OcrEvalSummary* summary
 }
 
 void AppendLatency(const ReportContext& c, SimTallies& t, OcrEvalSummary* summary, std::string* md) {
-  const cv::Size db = c.engines->db_input_size;
   summary->median_frame_ms_ppocr = Median(t.stage_ms["frame_ppocr"]);
   summary->median_frame_ms_tesseract = Median(t.stage_ms["frame_tesseract"]);
   summary->median_frame_cpu_ms_ppocr = Median(t.stage_cpu["frame_ppocr"]);
@@ -222,7 +221,7 @@ void AppendLatency(const ReportContext& c, SimTallies& t, OcrEvalSummary* summar
   Table table{{"stage (one thread)", "median wall ms", "p90 wall ms", "median CPU ms", "p90 CPU ms", "samples"}, {}};
   const std::vector<std::pair<std::string, std::string>> stages = {
       {"render", "render a frame (simulator, not part of OCR)"},
-      {"detect_db", absl::StrFormat("detect: DB at %dx%d", db.width, db.height)},
+      {"detect_db", absl::StrCat("detect: DB at ", c.engines->db_config)},
       {"recognize_tesseract", "recognize all DB boxes: Tesseract"},
       {"recognize_ppocr", "recognize all DB boxes: PP-OCRv4"},
       {"frame_tesseract", "door-area frame total: DB + Tesseract"},

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "libs/common/status_macros.h"
+#include "libs/ocr/detector_util.h"
 #include "libs/ocr/model_paths.h"
 #include "libs/ocr/rectify.h"
 
@@ -32,6 +34,18 @@ std::array<cv::Point2f, 4> OrderedCorners(const cv::RotatedRect& rect) {
   const auto [tl, bl] = p[0].y <= p[1].y ? std::pair(p[0], p[1]) : std::pair(p[1], p[0]);
   const auto [tr, br] = p[2].y <= p[3].y ? std::pair(p[2], p[3]) : std::pair(p[3], p[2]);
   return {tl, tr, br, bl};
+}
+
+// Axis-aligned bounds of a region's quad [px].
+cv::Rect2f BoundingBox(const TextRegion& r) {
+  float x0 = r.quad_px[0].x, x1 = x0, y0 = r.quad_px[0].y, y1 = y0;
+  for (const cv::Point2f& p : r.quad_px) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
 }
 
 // Mean of `prob` inside the polygon `contour` (PaddleOCR's "slow" box score,
@@ -71,6 +85,42 @@ absl::Status DbPostProcessOptions::Validate() const {
   return absl::OkStatus();
 }
 
+absl::Status DbSecondLookOptions::Validate() const {
+  if (!enabled) return absl::OkStatus();
+  const auto bad = [](absl::string_view field, absl::string_view what) {
+    return absl::InvalidArgumentError(absl::StrCat("second_look.", field, " ", what));
+  };
+  if (!(weak_binary_threshold > 0.0f && weak_binary_threshold < 1.0f)) {
+    return bad("weak_binary_threshold", "must be in (0, 1)");
+  }
+  if (!(weak_min_score >= 0.0f && weak_min_score <= 1.0f)) {
+    return bad("weak_min_score", "must be in [0, 1]");
+  }
+  if (!(window_scale >= 1.0f) || !std::isfinite(window_scale)) {
+    return bad("window_scale", "must be >= 1");
+  }
+  if (min_window_width_px <= 0 || min_window_height_px <= 0) {
+    return bad("min_window_width_px/min_window_height_px", "must be > 0");
+  }
+  if (input_width_px < 16 || input_height_px < 16 || input_width_px > 4096 ||
+      input_height_px > 4096) {
+    return bad("input_width_px/input_height_px", "must be in [16, 4096]");
+  }
+  if (!(max_upscale >= 1.0f) || !std::isfinite(max_upscale)) {
+    return bad("max_upscale", "must be >= 1");
+  }
+  if (max_windows < 0) return bad("max_windows", "must be >= 0");
+  if (!(small_text_map_px >= 0.0f) || !std::isfinite(small_text_map_px)) {
+    return bad("small_text_map_px", "must be >= 0");
+  }
+  if (plate_cues) {
+    if (absl::Status s = doorplate.Validate(); !s.ok()) {
+      return bad("doorplate:", s.message());
+    }
+  }
+  return absl::OkStatus();
+}
+
 absl::Status DbDetectorOptions::Validate() const {
   if (input_width_px < 16 || input_height_px < 16 || input_width_px > 4096 ||
       input_height_px > 4096) {
@@ -81,7 +131,45 @@ absl::Status DbDetectorOptions::Validate() const {
     return absl::InvalidArgumentError(
         absl::StrCat("max_frame_side_px must be > 0, got ", max_frame_side_px));
   }
+  RETURN_IF_ERROR(second_look.Validate());
   return post_process.Validate();
+}
+
+std::vector<cv::Rect> SecondLookWindows(const std::vector<SecondLookCue>& cues,
+                                        const std::vector<TextRegion>& found,
+                                        cv::Size frame_size, const DbSecondLookOptions& options) {
+  const cv::Rect frame(0, 0, frame_size.width, frame_size.height);
+  std::vector<cv::Rect> windows;
+  for (const SecondLookCue& c : cues) {
+    if (static_cast<int>(windows.size()) >= options.max_windows) break;
+    const cv::Rect2f& cue = c.box_px;
+    if (cue.width <= 0 || cue.height <= 0) continue;
+    bool covered = false;
+    for (const TextRegion& r : found) {
+      if (c.refines_found) break;
+      const cv::Point2f c = 0.25f * (r.quad_px[0] + r.quad_px[1] + r.quad_px[2] + r.quad_px[3]);
+      covered |= cue.contains(c);
+    }
+    if (covered) continue;
+    const float w = std::max<float>(cue.width * options.window_scale, options.min_window_width_px);
+    const float h =
+        std::max<float>(cue.height * options.window_scale, options.min_window_height_px);
+    const cv::Point2f centre(cue.x + cue.width / 2, cue.y + cue.height / 2);
+    cv::Rect window(cvRound(centre.x - w / 2), cvRound(centre.y - h / 2), cvRound(w), cvRound(h));
+    window &= frame;
+    if (window.width < 8 || window.height < 8) continue;
+    // Merge with an overlapping window (the union still fits the budget).
+    bool merged = false;
+    for (cv::Rect& other : windows) {
+      if ((other & window).area() > 0) {
+        other |= window;
+        merged = true;
+        break;
+      }
+    }
+    if (!merged) windows.push_back(window);
+  }
+  return windows;
 }
 
 absl::StatusOr<std::vector<TextRegion>> DbPostProcess(const cv::Mat& probability_map,
@@ -136,15 +224,20 @@ absl::StatusOr<std::vector<TextRegion>> DbPostProcess(const cv::Mat& probability
   return regions;
 }
 
-DbDetector::DbDetector(cv::dnn::Net net, const DbDetectorOptions& options, cv::Size input_size)
-    : options_(options), input_size_(input_size), net_(std::move(net)) {}
+DbDetector::DbDetector(cv::dnn::Net net, cv::dnn::Net second_net,
+                       std::unique_ptr<DoorplateDetector> doorplate,
+                       const DbDetectorOptions& options, cv::Size input_size,
+                       cv::Size second_size)
+    : options_(options),
+      input_size_(input_size),
+      second_size_(second_size),
+      doorplate_(std::move(doorplate)),
+      net_(std::move(net)),
+      second_net_(std::move(second_net)) {}
 
-absl::StatusOr<std::unique_ptr<DbDetector>> DbDetector::Create(const std::string& model_path,
-                                                               const DbDetectorOptions& options) {
-  RETURN_IF_ERROR(options.Validate());
-  RETURN_IF_ERROR(CheckModelFile(model_path));
-  const cv::Size input_size(RoundToMultipleOf32(options.input_width_px),
-                            RoundToMultipleOf32(options.input_height_px));
+namespace {
+
+absl::StatusOr<cv::dnn::Net> LoadNet(const std::string& model_path) {
   cv::dnn::Net net;
   try {
     net = cv::dnn::readNetFromONNX(model_path);
@@ -159,63 +252,186 @@ absl::StatusOr<std::unique_ptr<DbDetector>> DbDetector::Create(const std::string
     return absl::FailedPreconditionError(
         absl::StrCat("OpenCV dnn loaded an empty network from ", model_path));
   }
-  std::unique_ptr<DbDetector> detector(new DbDetector(std::move(net), options, input_size));
+  return net;
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<DbDetector>> DbDetector::Create(const std::string& model_path,
+                                                               const DbDetectorOptions& options) {
+  RETURN_IF_ERROR(options.Validate());
+  RETURN_IF_ERROR(CheckModelFile(model_path));
+  const cv::Size input_size(RoundToMultipleOf32(options.input_width_px),
+                            RoundToMultipleOf32(options.input_height_px));
+  ASSIGN_OR_RETURN(cv::dnn::Net net, LoadNet(model_path));
+  // The second look needs a net of its own: an OpenCV 4.6 net that has run
+  // at one input size gives empty output at another.
+  cv::dnn::Net second_net;
+  cv::Size second_size;
+  std::unique_ptr<DoorplateDetector> doorplate;
+  const DbSecondLookOptions& look = options.second_look;
+  if (look.enabled && look.max_windows > 0) {
+    second_size = cv::Size(RoundToMultipleOf32(look.input_width_px),
+                           RoundToMultipleOf32(look.input_height_px));
+    ASSIGN_OR_RETURN(second_net, LoadNet(model_path));
+    if (look.plate_cues) {
+      ASSIGN_OR_RETURN(doorplate, DoorplateDetector::Create(look.doorplate));
+    }
+  }
+  std::unique_ptr<DbDetector> detector(new DbDetector(std::move(net), std::move(second_net),
+                                                      std::move(doorplate), options, input_size,
+                                                      second_size));
   if (options.warm_up) {
-    const cv::Mat blank(input_size, CV_8UC3, kMeanBgr255);
-    if (absl::StatusOr<cv::Mat> warm = detector->RunNet(blank); !warm.ok()) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "text detector model ", model_path, " does not run: ", warm.status().message()));
+    for (const bool second : {false, true}) {
+      const cv::Size size = second ? second_size : input_size;
+      if (size.empty()) continue;
+      const cv::Mat blank(size, CV_8UC3, kMeanBgr255);
+      if (absl::StatusOr<cv::Mat> warm = detector->RunNet(second, blank); !warm.ok()) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            "text detector model ", model_path, " does not run: ", warm.status().message()));
+      }
     }
   }
   return detector;
 }
 
-absl::StatusOr<cv::Mat> DbDetector::RunNet(const cv::Mat& padded_bgr) const {
+absl::StatusOr<cv::Mat> DbDetector::RunNet(bool second_look, const cv::Mat& padded_bgr) const {
+  const cv::Size size = second_look ? second_size_ : input_size_;
   const cv::Mat blob = cv::dnn::blobFromImage(padded_bgr, 1.0 / 255.0, cv::Size(), kMeanBgr255,
                                               /*swapRB=*/false, /*crop=*/false, CV_32F);
   cv::Mat out;
   {
     absl::MutexLock lock(&mutex_);
+    cv::dnn::Net& net = second_look ? second_net_ : net_;
     try {
-      net_.setInput(blob);
+      net.setInput(blob);
       // forward() returns a view of the net's own buffer, which the next
       // call overwrites: copy it while holding the lock.
-      out = net_.forward().clone();
+      out = net.forward().clone();
     } catch (const cv::Exception& e) {
       return absl::InternalError(absl::StrCat("DB detector inference failed: ", e.what()));
     }
   }
-  if (out.dims != 4 || out.size[0] != 1 || out.size[1] != 1 || out.size[2] != input_size_.height ||
-      out.size[3] != input_size_.width || out.type() != CV_32F) {
+  if (out.dims != 4 || out.size[0] != 1 || out.size[1] != 1 || out.size[2] != size.height ||
+      out.size[3] != size.width || out.type() != CV_32F) {
     return absl::InternalError("DB detector: unexpected output shape (is this ppocr_det_v4.onnx?)");
   }
-  return out.reshape(1, std::vector<int>{input_size_.height, input_size_.width});
+  return out.reshape(1, std::vector<int>{size.height, size.width});
+}
+
+absl::StatusOr<std::vector<TextRegion>> DbDetector::DetectScaled(bool second_look,
+                                                                 const cv::Mat& image,
+                                                                 double max_scale,
+                                                                 cv::Mat* prob_out,
+                                                                 cv::Point2f* scale_out) const {
+  const cv::Size size = second_look ? second_size_ : input_size_;
+  // Fit the image into the network input, keeping its aspect ratio; pad with
+  // the mean colour, which normalises to 0 like the network's own padding.
+  const double scale = std::min({static_cast<double>(size.width) / image.cols,
+                                 static_cast<double>(size.height) / image.rows, max_scale});
+  const int rw = std::clamp(static_cast<int>(std::lround(image.cols * scale)), 1, size.width);
+  const int rh = std::clamp(static_cast<int>(std::lround(image.rows * scale)), 1, size.height);
+  cv::Mat padded(size, CV_8UC3, kMeanBgr255);
+  cv::resize(image, padded(cv::Rect(0, 0, rw, rh)), cv::Size(rw, rh), 0, 0,
+             scale < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  ASSIGN_OR_RETURN(const cv::Mat prob, RunNet(second_look, padded));
+  const cv::Mat map = prob(cv::Rect(0, 0, rw, rh));
+  ASSIGN_OR_RETURN(std::vector<TextRegion> regions, DbPostProcess(map, options_.post_process));
+  const float sx = static_cast<float>(image.cols) / rw;
+  const float sy = static_cast<float>(image.rows) / rh;
+  for (TextRegion& region : regions) {
+    for (cv::Point2f& p : region.quad_px) {
+      p.x = std::clamp(p.x * sx, 0.0f, static_cast<float>(image.cols));
+      p.y = std::clamp(p.y * sy, 0.0f, static_cast<float>(image.rows));
+    }
+  }
+  if (prob_out != nullptr) *prob_out = map;
+  if (scale_out != nullptr) *scale_out = cv::Point2f(1.0f / sx, 1.0f / sy);
+  return regions;
+}
+
+absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, cv::Point2f scale,
+                                    std::vector<TextRegion>* found) const {
+  const DbSecondLookOptions& look = options_.second_look;
+  std::vector<SecondLookCue> cues;
+  if (doorplate_ != nullptr) {
+    // A frame the filter cannot take (sides under 16 px) has no plate cues.
+    if (absl::StatusOr<std::vector<TextRegion>> plates = doorplate_->Detect(frame); plates.ok()) {
+      for (const TextRegion& p : *plates) cues.push_back({BoundingBox(p), false});
+    }
+  }
+  // Small first-pass boxes [index into *found].
+  std::vector<size_t> small;
+  if (look.small_text_map_px > 0.0f) {
+    for (size_t i = 0; i < found->size(); ++i) {
+      const std::array<cv::Point2f, 4>& q = (*found)[i].quad_px;
+      const double side_map =
+          std::min(cv::norm(q[3] - q[0]) * scale.y, cv::norm(q[1] - q[0]) * scale.x);
+      if (side_map < look.small_text_map_px) {
+        small.push_back(i);
+        cues.push_back({BoundingBox((*found)[i]), true});
+      }
+    }
+  }
+  if (look.weak_cues) {
+    DbPostProcessOptions weak = options_.post_process;
+    weak.binary_threshold = look.weak_binary_threshold;
+    weak.box_score_threshold = look.weak_min_score;
+    weak.min_side_px = 1.0f;
+    ASSIGN_OR_RETURN(std::vector<TextRegion> blobs, DbPostProcess(prob, weak));
+    std::stable_sort(blobs.begin(), blobs.end(),
+                     [](const TextRegion& a, const TextRegion& b) { return a.score > b.score; });
+    for (const TextRegion& b : blobs) {
+      const cv::Rect2f box = BoundingBox(b);
+      cues.push_back({cv::Rect2f(box.x / scale.x, box.y / scale.y, box.width / scale.x,
+                                 box.height / scale.y),
+                      false});
+    }
+  }
+  const std::vector<cv::Rect> windows = SecondLookWindows(cues, *found, frame.size(), look);
+  if (windows.empty()) return absl::OkStatus();
+  std::vector<TextRegion> added;
+  std::vector<bool> replaced(found->size(), false);
+  for (const cv::Rect& window : windows) {
+    ASSIGN_OR_RETURN(std::vector<TextRegion> regions,
+                     DetectScaled(/*second_look=*/true, frame(window), look.max_upscale, nullptr,
+                                  nullptr));
+    for (TextRegion& r : regions) {
+      for (cv::Point2f& p : r.quad_px) p += cv::Point2f(window.x, window.y);
+      // A line the first pass found already is not added twice, unless the
+      // first-pass box was small text (then the closer look replaces it).
+      const cv::Rect2f box = BoundingBox(r);
+      bool duplicate = false;
+      for (size_t i = 0; i < found->size(); ++i) {
+        const cv::Rect2f fb = BoundingBox((*found)[i]);
+        if ((fb & box).area() <= 0.5f * std::min(fb.area(), box.area())) continue;
+        if (std::find(small.begin(), small.end(), i) != small.end()) {
+          replaced[i] = true;
+        } else {
+          duplicate = true;
+        }
+      }
+      if (!duplicate) added.push_back(r);
+    }
+  }
+  std::vector<TextRegion> merged;
+  for (size_t i = 0; i < found->size(); ++i) {
+    if (!replaced[i]) merged.push_back((*found)[i]);
+  }
+  merged.insert(merged.end(), added.begin(), added.end());
+  SortReadingOrder(&merged);
+  *found = std::move(merged);
+  return absl::OkStatus();
 }
 
 absl::StatusOr<std::vector<TextRegion>> DbDetector::Detect(const cv::Mat& bgr) const {
   ASSIGN_OR_RETURN(const cv::Mat frame, ToBgr8(bgr, options_.max_frame_side_px));
-  // Fit the frame into the network input, keeping its aspect ratio; pad with
-  // the mean colour, which normalises to 0 like the network's own padding.
-  const double scale = std::min(static_cast<double>(input_size_.width) / frame.cols,
-                                static_cast<double>(input_size_.height) / frame.rows);
-  const int rw =
-      std::clamp(static_cast<int>(std::lround(frame.cols * scale)), 1, input_size_.width);
-  const int rh =
-      std::clamp(static_cast<int>(std::lround(frame.rows * scale)), 1, input_size_.height);
-  cv::Mat padded(input_size_, CV_8UC3, kMeanBgr255);
-  cv::resize(frame, padded(cv::Rect(0, 0, rw, rh)), cv::Size(rw, rh), 0, 0,
-             scale < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
-  ASSIGN_OR_RETURN(const cv::Mat prob, RunNet(padded));
+  cv::Mat prob;
+  cv::Point2f scale;
   ASSIGN_OR_RETURN(std::vector<TextRegion> regions,
-                   DbPostProcess(prob(cv::Rect(0, 0, rw, rh)), options_.post_process));
-  const float sx = static_cast<float>(frame.cols) / rw;
-  const float sy = static_cast<float>(frame.rows) / rh;
-  for (TextRegion& region : regions) {
-    for (cv::Point2f& p : region.quad_px) {
-      p.x = std::clamp(p.x * sx, 0.0f, static_cast<float>(frame.cols));
-      p.y = std::clamp(p.y * sy, 0.0f, static_cast<float>(frame.rows));
-    }
-  }
+                   DetectScaled(/*second_look=*/false, frame,
+                                std::numeric_limits<double>::infinity(), &prob, &scale));
+  if (!second_size_.empty()) RETURN_IF_ERROR(SecondLook(frame, prob, scale, &regions));
   return regions;
 }
 

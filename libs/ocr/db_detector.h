@@ -28,6 +28,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "libs/ocr/doorplate_detector.h"
 #include "libs/ocr/text_detector.h"
 #include "libs/ocr/text_types.h"
 
@@ -61,6 +62,54 @@ struct DbPostProcessOptions {
 absl::StatusOr<std::vector<TextRegion>> DbPostProcess(const cv::Mat& probability_map,
                                                       const DbPostProcessOptions& options);
 
+// A second, closer look at text the first pass may have missed (issue 3).
+// At a small network input (480x352 for a 640x480 frame) DB does not find a
+// doorplate 1.3-1.6 m away (text ~14 px high in the map): its probability
+// map shows at most a weak blob there. The second look takes the places
+// where a plate may be — paper 003's doorplate candidates (DoorplateDetector,
+// ~2 ms) and weak first-pass evidence (regions of the map above
+// weak_binary_threshold with a mean of at least weak_min_score that gave no
+// box) — drops those that already hold a first-pass box, and runs the same
+// network on an upscaled window around each remaining one. Frames whose
+// plates were found in the first pass pay only the cue search.
+struct DbSecondLookOptions {
+  bool enabled = true;
+  // Cue sources.
+  bool plate_cues = true;  // doorplate candidates (colour range: `doorplate`)
+  // Looser than DoorplateDetector's defaults (a false cue costs one small
+  // inference at most): lighter borders (Y up to 160) and a weaker adaptive
+  // threshold (2) find plates on dim, noisy frames too.
+  DoorplateDetectorOptions doorplate = [] {
+    DoorplateDetectorOptions o;
+    o.y_max = 160;
+    o.adaptive_c = 2.0;
+    return o;
+  }();
+  bool weak_cues = true;  // weak first-pass evidence
+  float weak_binary_threshold = 0.1f;  // (0, 1), below the first pass's
+  float weak_min_score = 0.3f;         // [0, 1]
+  // Window around a cue [frame px]: the cue box scaled by window_scale about
+  // its centre, at least min_window_width_px x min_window_height_px, clipped
+  // to the frame.
+  float window_scale = 2.0f;  // >= 1
+  int min_window_width_px = 96;   // > 0
+  int min_window_height_px = 64;  // > 0
+  // Network input of the second look [px] (rounded to multiples of 32); the
+  // window is scaled to fit it, by at most max_upscale.
+  int input_width_px = 224;
+  int input_height_px = 160;
+  float max_upscale = 3.0f;  // >= 1
+  // A first-pass box whose shorter side is below this many first-pass map
+  // pixels is small text that DB may have cut short ("28" of "528"): it is a
+  // cue too, and second-look boxes on it replace it. 0 disables.
+  float small_text_map_px = 10.0f;  // >= 0
+  // At most this many windows per frame (plate cues first, then small
+  // boxes, then weak cues by score).
+  int max_windows = 2;  // >= 0
+
+  absl::Status Validate() const;
+};
+
 struct DbDetectorOptions {
   // Network input size in pixels. Both must be multiples of 32 (the DB
   // network downsamples 32x); Create() rounds them to the nearest multiple of
@@ -72,6 +121,7 @@ struct DbDetectorOptions {
   DbPostProcessOptions post_process;
   // Frames with a side longer than this are rejected (INVALID_ARGUMENT).
   int max_frame_side_px = 8192;  // > 0
+  DbSecondLookOptions second_look;
   // Run one inference on a blank frame in Create(), so that the first
   // request does not pay OpenCV's lazy layer initialisation (~1 s).
   bool warm_up = true;
@@ -82,6 +132,22 @@ struct DbDetectorOptions {
 // Thread safety: Detect() may be called from several threads; the calls are
 // serialized on one internal mutex (an OpenCV Net is not re-entrant). For
 // parallel detection, create one DbDetector per worker thread.
+// Where the second look may look (frame px).
+struct SecondLookCue {
+  cv::Rect2f box_px;
+  // The cue is a small first-pass box itself: it is not "covered" by it.
+  bool refines_found = false;
+};
+
+// The second-look windows of a frame (see DbSecondLookOptions), in frame
+// pixels: a cue that contains the centre of a `found` region is skipped
+// (unless it refines_found); overlapping windows are merged; at most
+// options.max_windows, in cue order.
+//   cues: most important first.
+std::vector<cv::Rect> SecondLookWindows(const std::vector<SecondLookCue>& cues,
+                                        const std::vector<TextRegion>& found,
+                                        cv::Size frame_size, const DbSecondLookOptions& options);
+
 class DbDetector final : public TextDetector {
  public:
   // Loads the converted detector model.
@@ -97,19 +163,40 @@ class DbDetector final : public TextDetector {
 
   // The network input size actually used (after rounding to multiples of 32).
   cv::Size input_size() const { return input_size_; }
+  // That of the second look (empty when it is disabled).
+  cv::Size second_look_input_size() const { return second_size_; }
   const DbDetectorOptions& options() const { return options_; }
 
  private:
-  DbDetector(cv::dnn::Net net, const DbDetectorOptions& options, cv::Size input_size);
+  DbDetector(cv::dnn::Net net, cv::dnn::Net second_net,
+             std::unique_ptr<DoorplateDetector> doorplate, const DbDetectorOptions& options,
+             cv::Size input_size, cv::Size second_size);
 
-  // Runs the network on a frame already scaled and padded to input_size_;
-  // returns the [input_size_] probability map (CV_32FC1).
-  absl::StatusOr<cv::Mat> RunNet(const cv::Mat& padded_bgr) const;
+  // Runs the first-pass net (or the second look's) on an image already
+  // scaled and padded to its input size; returns the probability map
+  // (CV_32FC1, the input size).
+  absl::StatusOr<cv::Mat> RunNet(bool second_look, const cv::Mat& padded_bgr) const
+      ABSL_LOCKS_EXCLUDED(mutex_);
+  // Scales `image` to fit that net's input (by at most max_scale), pads it,
+  // runs the net and post-processes; returns the regions in `image` pixels
+  // and, when prob_out is set, the probability map of the scaled image and
+  // the scale (map px per image px).
+  absl::StatusOr<std::vector<TextRegion>> DetectScaled(bool second_look, const cv::Mat& image,
+                                                       double max_scale, cv::Mat* prob_out,
+                                                       cv::Point2f* scale_out) const;
+  // The second look on a frame whose first pass gave `found` (frame px)
+  // from the probability map `prob` (first-pass map px = frame px * scale).
+  // Appends its regions to `found`.
+  absl::Status SecondLook(const cv::Mat& frame, const cv::Mat& prob, cv::Point2f scale,
+                          std::vector<TextRegion>* found) const;
 
   const DbDetectorOptions options_;
   const cv::Size input_size_;
+  const cv::Size second_size_;
+  const std::unique_ptr<DoorplateDetector> doorplate_;  // null without plate cues
   mutable absl::Mutex mutex_;
   mutable cv::dnn::Net net_ ABSL_GUARDED_BY(mutex_);
+  mutable cv::dnn::Net second_net_ ABSL_GUARDED_BY(mutex_);  // a net per input size
 };
 
 }  // namespace signmap::ocr

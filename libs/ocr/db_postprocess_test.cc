@@ -102,5 +102,56 @@ TEST(DbPostProcessTest, OptionsValidate) {
   EXPECT_EQ(o.Validate().code(), absl::StatusCode::kInvalidArgument);
 }
 
+TEST(DbPostProcessTest, SecondLookOptionsValidate) {
+  DbDetectorOptions o;
+  o.second_look.window_scale = 0.5f;
+  EXPECT_EQ(o.Validate().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(o.Validate().message().find("second_look.window_scale"), std::string::npos);
+  o = {};
+  o.second_look.weak_binary_threshold = 1.0f;
+  EXPECT_EQ(o.Validate().code(), absl::StatusCode::kInvalidArgument);
+  o = {};
+  o.second_look.doorplate.adaptive_block_px = 4;
+  EXPECT_NE(o.Validate().message().find("second_look.doorplate"), std::string::npos);
+  o.second_look.enabled = false;  // then its options do not matter
+  EXPECT_TRUE(o.Validate().ok());
+}
+
+TextRegion Box(float x, float y, float w, float h) {
+  return {{cv::Point2f(x, y), cv::Point2f(x + w, y), cv::Point2f(x + w, y + h),
+           cv::Point2f(x, y + h)},
+          0.9f};
+}
+
+TEST(DbPostProcessTest, SecondLookWindowsSkipFoundTextAndGrowSmallCues) {
+  DbSecondLookOptions o;  // window_scale 2, at least 96 x 64, 2 windows
+  const cv::Size frame(640, 480);
+  // A plate cue 40 x 30 at (300, 200) with nothing found in it: one window
+  // of 96 x 64 (the minimum) centred on it.
+  std::vector<cv::Rect> w = SecondLookWindows({{cv::Rect2f(300, 200, 40, 30)}}, {}, frame, o);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0], cv::Rect(272, 183, 96, 64));
+  // A first-pass line inside the cue: the plate was read, no second look...
+  const std::vector<TextRegion> found = {Box(305, 205, 30, 12)};
+  EXPECT_TRUE(SecondLookWindows({{cv::Rect2f(300, 200, 40, 30)}}, found, frame, o).empty());
+  // ...unless the cue is that small line itself.
+  EXPECT_EQ(SecondLookWindows({{cv::Rect2f(305, 205, 30, 12), true}}, found, frame, o).size(), 1u);
+  // A large cue is scaled by window_scale and clipped to the frame.
+  w = SecondLookWindows({{cv::Rect2f(560, 400, 80, 60)}}, {}, frame, o);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0], cv::Rect(520, 370, 120, 110));
+  // Overlapping cues share one window; at most max_windows windows.
+  w = SecondLookWindows({{cv::Rect2f(100, 100, 40, 30)},
+                         {cv::Rect2f(120, 110, 40, 30)},
+                         {cv::Rect2f(400, 100, 40, 30)},
+                         {cv::Rect2f(400, 300, 40, 30)}},
+                        {}, frame, o);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0], cv::Rect(72, 83, 116, 74));
+  EXPECT_EQ(w[1], cv::Rect(372, 83, 96, 64));
+  o.max_windows = 0;
+  EXPECT_TRUE(SecondLookWindows({{cv::Rect2f(300, 200, 40, 30)}}, {}, frame, o).empty());
+}
+
 }  // namespace
 }  // namespace signmap::ocr

@@ -18,14 +18,13 @@
 // SIGTERM/SIGINT shut down gracefully. Exit codes: 0 after a clean shutdown,
 // 1 for bad flags, 2 when a model or engine cannot be loaded, 3 when the
 // server cannot start.
-#include <signal.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
-#include <iostream>
 #include <memory>
 #include <opencv2/core/utility.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,19 +37,11 @@
 #include "services/ocr/ocr_service.h"
 #include "services/runtime/flags.h"
 #include "services/runtime/json_logger.h"
+#include "services/runtime/serve.h"
 #include "services/runtime/server_options.h"
 #include "services/runtime/service_host.h"
-#include "services/runtime/signal_watcher.h"
 
 namespace {
-
-bool WritePortFile(const std::string& path, int port) {
-  const std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  if (f == nullptr) return false;
-  const bool ok = std::fprintf(f, "%d\n", port) > 0 && std::fclose(f) == 0;
-  return ok && std::rename(tmp.c_str(), path.c_str()) == 0;
-}
 
 std::vector<std::string> SplitList(const std::string& csv) {
   return absl::StrSplit(csv, ',', absl::SkipWhitespace());
@@ -84,7 +75,9 @@ int main(int argc, char** argv) {
   // Defaults measured by bench/ocr_fleet_bench on hotel5 door-area frames, one
   // core: PP-OCR at a 480x352 DB input read every room number (300/300) at
   // ~112-126 ms CPU per frame; Tesseract read 0.81 (480x352) / 0.86 (640x480);
-  // 640x480 costs ~168-173 ms with PP-OCR, and 320x256 read 0.93.
+  // 640x480 costs ~168-173 ms with PP-OCR, and 320x256 read 0.93. The DB
+  // detector's second look (on by default, DbSecondLookOptions) finds the
+  // far plates the 480x352 input misses (signmap eval ocr, issue 3).
   pipeline_options.default_recognizer = "ppocr";
   engine_options.detector_registry.db.input_width_px = 480;
   engine_options.detector_registry.db.input_height_px = 352;
@@ -120,6 +113,9 @@ int main(int argc, char** argv) {
                "DB detector network input width [px] (multiple of 32).");
   flags.AddInt("db_input_height_px", &engine_options.detector_registry.db.input_height_px,
                "DB detector network input height [px] (multiple of 32).");
+  flags.AddBool("db_second_look", &engine_options.detector_registry.db.second_look.enabled,
+                "DB: look again, upscaled, where a doorplate candidate or weak text evidence "
+                "gave no box (small plates at the 480x352 input).");
   flags.AddInt("max_regions", &pipeline_options.max_regions,
                "Most detected lines recognized per image (highest scores first).");
   flags.AddInt64("max_image_pixels", &service_options.decode.max_pixels,
@@ -134,14 +130,9 @@ int main(int argc, char** argv) {
   flags.AddInt("opencv_threads", &opencv_threads,
                "OpenCV threads per call (process-wide; 1 = parallelism from workers only).");
   flags.AddString("port_file", &port_file, "If set, the bound gRPC port is written here.");
-  const absl::Status parsed = flags.Parse(argc, argv);
-  if (flags.help_requested()) {
-    std::cout << flags.Usage();
-    return 0;
-  }
-  if (!parsed.ok()) {
-    std::cerr << "signmap-ocr-service: " << parsed.message() << "\n";
-    return 1;
+  if (std::optional<int> exit_code =
+          rt::ParseCommandLine(&flags, "signmap-ocr-service", argc, argv)) {
+    return *exit_code;
   }
 
   rt::JsonLogger log("ocr");
@@ -187,22 +178,7 @@ int main(int argc, char** argv) {
   svc::OcrServiceImpl service(pool->get(), service_options);
   rt::ServiceHost host(server, &log);
   host.AddService(&service, signmap::v1::OcrService::service_full_name());
-  if (absl::Status s = host.Start(); !s.ok()) {
-    log.Error("cannot start", {{"error", s.ToString()}});
-    return 3;
-  }
-  if (!port_file.empty() && !WritePortFile(port_file, host.port())) {
-    log.Error("cannot write the port file", {{"port_file", port_file}});
-    host.Shutdown();
-    return 3;
-  }
-  auto watcher = rt::SignalWatcher::Start({SIGTERM, SIGINT}, [&host](int) { host.Shutdown(); });
-  if (!watcher.ok()) {
-    log.Error("cannot watch signals", {{"error", watcher.status().ToString()}});
-    host.Shutdown();
-    return 3;
-  }
-  host.Wait();
+  const int exit_code = rt::ServeUntilSignal(&host, port_file, &log);
   (*pool)->Shutdown();
-  return 0;
+  return exit_code;
 }

@@ -313,6 +313,49 @@ TEST(OcrStreamLoadTest, FlowControlKeepsAtMostNFramesPending) {
   EXPECT_EQ(engines.max_stream_in_flight(), 2u);
 }
 
+// A frame that reuses the request_id of a frame still pending is refused
+// alone (its answer could not be told apart); the pending frame and the
+// others are read, and once a frame was answered its id may come again.
+TEST(OcrStreamLoadTest, DuplicateIdOfAPendingFrameIsRefused) {
+  ocr::testing::FakeCounters counters;
+  Server server(FakePool(4, 200, 1, 10, &counters), StreamWindow(4));
+  std::vector<v1::StreamReadSignsRequest> frames = GrayFrames(3);  // ids 0, 1, 2
+  frames[1].set_request_id(0);
+  const StreamOutcome outcome = RunStream(server.stub(), frames, 20000);
+  ASSERT_TRUE(outcome.status.ok()) << outcome.status.error_message();
+  ASSERT_EQ(outcome.responses.size(), 3u);
+  int reads_of_0 = 0, refused = 0, reads_of_2 = 0;
+  for (const auto& r : outcome.responses) {
+    if (r.has_error()) {
+      EXPECT_EQ(r.request_id(), 0u);
+      EXPECT_EQ(r.error().code(), grpc::StatusCode::INVALID_ARGUMENT);
+      EXPECT_EQ(r.error().message(), "request_id: duplicate of a pending frame");
+      ++refused;
+    } else {
+      (r.request_id() == 0 ? reads_of_0 : reads_of_2) += 1;
+      EXPECT_THAT(AllText(r.read()), ::testing::HasSubstr("42")) << r.request_id();
+    }
+  }
+  EXPECT_EQ(reads_of_0, 1);
+  EXPECT_EQ(refused, 1);
+  EXPECT_EQ(reads_of_2, 1);
+  EXPECT_EQ(counters.detect_calls.load(), 2);
+  // The refusal comes at once, before the pending frame's 200 ms of work.
+  EXPECT_TRUE(outcome.responses.front().has_error());
+
+  // Answered ids are free again: with one frame in flight, every frame
+  // waits for the previous answer, so the same id may be used throughout.
+  Server serial(FakePool(4, 20, 1, 10, &counters), StreamWindow(1));
+  std::vector<v1::StreamReadSignsRequest> same = GrayFrames(3);
+  for (auto& f : same) f.set_request_id(9);
+  const StreamOutcome again = RunStream(serial.stub(), same, 20000);
+  ASSERT_TRUE(again.status.ok()) << again.status.error_message();
+  ASSERT_EQ(again.responses.size(), 3u);
+  for (const auto& r : again.responses) {
+    EXPECT_TRUE(r.has_read()) << r.error().message();
+  }
+}
+
 // Frames of 300 ms detection + 20 x 30 ms lines; cancelling 400 ms in stops
 // the running frame within a line or two and never starts the queued ones;
 // the server then serves new streams.

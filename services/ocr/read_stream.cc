@@ -3,6 +3,7 @@
 #include <atomic>
 #include <deque>
 #include <thread>
+#include <unordered_set>
 #include <utility>
 
 #include "absl/base/thread_annotations.h"
@@ -24,11 +25,20 @@ struct ReadStreamSession::Shared {
   // The writer gave up (cancellation, deadline, failed write): the reader
   // stops, and late job results are dropped.
   bool stopped ABSL_GUARDED_BY(mu) = false;
+  // request_ids of the frames submitted to the pool and not yet answered: a
+  // frame that reuses one is rejected (its answer could not be told apart).
+  std::unordered_set<uint64_t> pending_ids ABSL_GUARDED_BY(mu);
   // Set when the stream stops; every job of the stream polls it.
   const std::shared_ptr<std::atomic<bool>> cancelled = std::make_shared<std::atomic<bool>>(false);
 
   void Push(v1::StreamReadSignsResponse response) ABSL_LOCKS_EXCLUDED(mu) {
     absl::MutexLock lock(&mu);
+    if (!stopped) ready.push_back(std::move(response));
+  }
+  // The answer of a frame whose id was registered in pending_ids.
+  void Finish(v1::StreamReadSignsResponse response) ABSL_LOCKS_EXCLUDED(mu) {
+    absl::MutexLock lock(&mu);
+    pending_ids.erase(response.request_id());
     if (!stopped) ready.push_back(std::move(response));
   }
 };
@@ -67,20 +77,27 @@ void ReadStreamSession::ReadLoop(const CallInfo& call) {
     v1::StreamReadSignsRequest request;
     if (!stream_->Read(&request)) break;
     const auto t0 = Clock::now();
+    const uint64_t id = request.request_id();
+    bool duplicate = false;
     {
       absl::MutexLock lock(&s.mu);
       ++s.pending;
+      duplicate = !s.pending_ids.insert(id).second;
     }
-    const uint64_t id = request.request_id();
+    if (duplicate) {
+      s.Push(ErrorResponse(
+          id, absl::InvalidArgumentError("request_id: duplicate of a pending frame")));
+      continue;
+    }
     if (!request.has_read()) {
-      s.Push(ErrorResponse(id, absl::InvalidArgumentError("read: required")));
+      s.Finish(ErrorResponse(id, absl::InvalidArgumentError("read: required")));
       continue;
     }
     const v1::ReadSignsRequest& read = request.read();
     auto prepared = internal::Prepare(read.has_image() ? &read.image() : nullptr, read.options(),
                                       "read.", options_.decode, pool_->any_pipeline(), true, true);
     if (!prepared.ok()) {
-      s.Push(ErrorResponse(id, prepared.status()));
+      s.Finish(ErrorResponse(id, prepared.status()));
       continue;
     }
     ocr::PoolJob job;
@@ -92,21 +109,21 @@ void ReadStreamSession::ReadLoop(const CallInfo& call) {
                   const ocr::OcrPipeline* pipeline, const ocr::JobControl& control,
                   absl::Status start) {
       if (!start.ok()) {
-        shared->Push(ErrorResponse(id, start));
+        shared->Finish(ErrorResponse(id, start));
         return;
       }
       auto result = fn(*pipeline, control);
       if (!result.ok()) {
-        shared->Push(ErrorResponse(id, result.status()));
+        shared->Finish(ErrorResponse(id, result.status()));
         return;
       }
       v1::StreamReadSignsResponse response;
       response.set_request_id(id);
       internal::FillReadResponse(*result, p, internal::MsSince(t0), response.mutable_read());
-      shared->Push(std::move(response));
+      shared->Finish(std::move(response));
     };
     if (absl::Status submitted = pool_->Submit(std::move(job)); !submitted.ok()) {
-      s.Push(ErrorResponse(id, submitted));  // RESOURCE_EXHAUSTED: the queue is full
+      s.Finish(ErrorResponse(id, submitted));  // RESOURCE_EXHAUSTED: the queue is full
     }
   }
   absl::MutexLock lock(&s.mu);
