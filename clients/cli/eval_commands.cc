@@ -262,7 +262,7 @@ std::string EvalUsage() {
          "      simulator door-area frames as DIR/frame_NNNN.png + DIR/list.txt in\n"
          "      signmap-train-textdet's list format (text-line quads from the plate\n"
          "      layout), for retraining the paper-001 patch classifier\n"
-         "  slam --out DIR [--data DIR] [--parts matching,laser,place] [--quick]\n"
+         "  slam --out DIR [--data DIR] [--parts matching,laser,place,vo] [--quick]\n"
          "      issue 5's SLAM tables: paper 002 Table 3 (G-ORB vs I-ORB correct\n"
          "      matches on TUM fr1_rpy and simulator pairs), CARMEN grids (PNG) with\n"
          "      LaserSlam2D / odometry RMSE, corridor place-class accuracy against the\n"

@@ -20,11 +20,20 @@ signmap_cc_library(
        absl::strings absl::str_format opencv_core opencv_imgcodecs
 )
 
+# signmap::slam_eval_vo  part vo: libs/vslam on the simulator drives and TUM fr1_rpy.
+signmap_cc_library(
+  NAME slam_eval_vo
+  HDRS vo_report.h
+  SRCS vo_report.cc
+  DEPS signmap::vslam_eval signmap::vision absl::status absl::statusor absl::strings
+       absl::str_format
+)
+
 signmap_cc_library(
   NAME slam_eval
   HDRS slam_eval.h
   SRCS slam_eval.cc slam_eval_sim.cc
-  DEPS signmap::slam_eval_matching signmap::slam_eval_carmen signmap::laser
+  DEPS signmap::slam_eval_matching signmap::slam_eval_carmen signmap::slam_eval_vo signmap::laser
        signmap::laser_test_util signmap::bow signmap::bow_sim signmap::sim absl::status
        absl::statusor absl::strings absl::str_format opencv_core
 )
@@ -41,6 +50,16 @@ signmap_cc_test(
   DEPS signmap::slam_eval
   LABELS eval slam
   TIMEOUT 300
+)
+
+# Part vo --quick (hotel5 10 m and 150 TUM frames, I-ORB, rotation-aware off / on)
+# against the simulator's truth and the TUM ground truth.
+signmap_cc_test(
+  NAME vo_report_test
+  SRCS vo_report_test.cc
+  DEPS signmap::slam_eval_vo
+  LABELS eval slam
+  TIMEOUT 120
 )
 
 # signmap-eval-slam: the same as `signmap eval slam` without the rest of the CLI.

@@ -94,7 +94,7 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
     if (std::find_if(std::begin(kSlamEvalParts), std::end(kSlamEvalParts),
                      [&](const char* k) { return p == k; }) == std::end(kSlamEvalParts)) {
       return absl::InvalidArgumentError(
-          absl::StrCat("parts: unknown part \"", p, "\" (known: matching, laser, place)"));
+          absl::StrCat("parts: unknown part \"", p, "\" (known: matching, laser, place, vo)"));
     }
   }
   std::error_code ec;
@@ -182,6 +182,22 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
     ASSIGN_OR_RETURN(sum.place_recognition, EvaluatePlaceRecognition(p, &sum.vocabulary, o.log));
     body += absl::StrCat("## Place recognition: bag of words (paper 000 eqs 22–23)\n\n",
                          PlaceRecognitionTable(sum.place_recognition, sum.vocabulary), "\n");
+  }
+
+  if (Wants(o, "vo")) {
+    VoReportOptions v;
+    const fs::path tum = fs::path(o.data_dir) / "tum_fr1_rpy";
+    if (!o.data_dir.empty() && fs::is_directory(tum)) v.tum_folder = tum.string();
+    v.quick = o.quick;
+    v.log = o.log;
+    log("vo: monocular front end on the simulator and TUM fr1_rpy ...\n");
+    ASSIGN_OR_RETURN(VoReport report, BuildVoReport(v));
+    for (const std::string& k : report.skipped) sum.skipped.push_back(k);
+    body += absl::StrCat(
+        "## Monocular visual odometry: G-ORB vs I-ORB, rotation-aware keyframes (paper 002 "
+        "Table 4)\n\n",
+        report.markdown);
+    sum.vo = std::move(report);
   }
 
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

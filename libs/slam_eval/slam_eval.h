@@ -8,6 +8,10 @@
 //             hotel5 / office / loop tours (libs/laser)
 //   place     BoW place recognition recall@1 / @5 on hotel5 and office with a
 //             vocabulary trained in the run on office frames (libs/bow)
+//   vo        the monocular visual front end, paper 002 Table 4 style:
+//             simulator drives (ATE, keyframes, map points, losses) and TUM
+//             fr1_rpy without odometry, G-ORB vs I-ORB, rotation-aware
+//             keyframes off / on (vo_report.h)
 // Frames: map (REP-103), metres, radians.
 #pragma once
 
@@ -21,19 +25,20 @@
 #include "libs/laser/corridor_features.h"
 #include "libs/slam_eval/carmen_report.h"
 #include "libs/slam_eval/matching_report.h"
+#include "libs/slam_eval/vo_report.h"
 
 namespace signmap::slam_eval {
 
 // The parts of the evaluation, in report order.
-inline constexpr const char* kSlamEvalParts[] = {"matching", "laser", "place"};
+inline constexpr const char* kSlamEvalParts[] = {"matching", "laser", "place", "vo"};
 
 struct SlamEvalOptions {
   std::string data_dir;  // the shared data folder; TUM / CARMEN parts skipped when absent
   std::string out_dir;   // report.md and the CARMEN grids go here
-  std::vector<std::string> parts = {"matching", "laser", "place"};
+  std::vector<std::string> parts = {"matching", "laser", "place", "vo"};
   // Smaller sets: 1 frame gap and 10 + 10 matching pairs, the ACES log only
   // with SLAM over its first 25 %, the hotel5 and office tours, a k = 8,
-  // L = 3 vocabulary from 40 frames and fewer queries.
+  // L = 3 vocabulary from 40 frames and fewer queries; vo: see vo_report.h.
   bool quick = false;
   std::ostream* log = nullptr;  // progress (optional)
   std::string command_line;     // recorded in the report
@@ -84,6 +89,7 @@ struct SlamEvalSummary {
   std::vector<PlaceClassResult> place_class;
   std::vector<PlaceRecognitionResult> place_recognition;
   VocabularyInfo vocabulary;
+  std::optional<VoReport> vo;
   std::vector<std::string> skipped;  // one line per skipped part, with the reason
 };
 

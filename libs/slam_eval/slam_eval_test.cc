@@ -28,6 +28,7 @@ TEST(SlamEvalTest, QuickReportHasTheTablesWithinBoundsOfTruth) {
   }
   o.out_dir = (fs::path(SIGNMAP_BINARY_DIR) / "eval_slam_test_out").string();
   o.quick = true;
+  o.parts = {"matching", "laser", "place"};  // part vo: vo_report_test
   o.command_line = "eval_slam_test";
   std::ostringstream log;
   o.log = &log;

@@ -5,10 +5,13 @@
 signmap_cc_library(
   NAME vslam
   HDRS camera.h frame.h map.h matching.h triangulation.h initializer.h pose_optimizer.h
-       keyframe_policy.h local_ba.h local_mapping.h tracker.h
+       keyframe_policy.h local_ba.h local_mapping.h tracker.h motion_model.h keyframe_bow.h relocalizer.h map_io.h
+       loop_closing.h
   SRCS camera.cc frame.cc map.cc matching.cc triangulation.cc initializer.cc pose_optimizer.cc
-       keyframe_policy.cc local_ba.cc local_mapping.cc tracker.cc
-  DEPS signmap::vision signmap::common absl::status absl::statusor absl::strings
+       keyframe_policy.cc local_ba.cc local_mapping.cc tracker.cc motion_model.cc keyframe_bow.cc relocalizer.cc
+       map_io.cc tracker_bow.cc
+       loop_closing.cc loop_correction.cc
+  DEPS signmap::vision signmap::common signmap::bow absl::status absl::statusor absl::strings
        absl::str_format Eigen3::Eigen opencv_core opencv_calib3d
 )
 # Local BA through libs/optim (Ceres) when that library is part of the build
@@ -27,9 +30,10 @@ signmap_cc_library(
 
 signmap_cc_library(
   NAME vslam_eval
-  HDRS evaluation.h
-  SRCS evaluation.cc
-  DEPS signmap::vslam signmap::vslam_sim signmap::trajectory_eval absl::str_format
+  HDRS evaluation.h tum_evaluation.h
+  SRCS evaluation.cc tum_evaluation.cc
+  DEPS signmap::vslam signmap::vslam_sim signmap::trajectory_eval signmap::vision_eval
+       signmap::datasets absl::str_format opencv_imgproc
 )
 
 signmap_cc_test(
@@ -39,10 +43,42 @@ signmap_cc_test(
   LABELS vslam
 )
 
+# The odometry-free mode (motion_model.h) against the simulator's truth.
+signmap_cc_test(
+  NAME vslam_visual_only_test
+  SRCS motion_model_test.cc
+  DEPS signmap::vslam signmap::vslam_eval
+  LABELS vslam
+)
+
+# Loop closing (loop_closing.h) on the `loop` and hotel5 worlds, simulator truth.
+signmap_cc_test(
+  NAME vslam_loop_closing_test
+  SRCS loop_closing_test.cc
+  DEPS signmap::vslam signmap::vslam_sim signmap::trajectory_eval
+  LABELS vslam
+)
+
+# Relocalization (kidnap) and localization-only mode on hotel5's truth;
+# reads the committed vocabulary via SIGNMAP_SOURCE_DIR.
+signmap_cc_test(
+  NAME vslam_relocalization_test
+  SRCS relocalization_test.cc
+  DEPS signmap::vslam signmap::vslam_sim
+  LABELS vslam
+)
+
 signmap_cc_binary(
   NAME vslam_bench
   SRCS vslam_bench.cc
   DEPS signmap::vslam signmap::vslam_sim benchmark::benchmark
+)
+
+# Relocalization success rate, pose error and time over random kidnaps.
+signmap_cc_binary(
+  NAME signmap-eval-reloc
+  SRCS reloc_eval_main.cc
+  DEPS signmap::vslam signmap::vslam_sim signmap::sim absl::strings opencv_imgproc
 )
 
 signmap_cc_binary(

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <map>
 
 #include "absl/strings/str_format.h"
 #include "libs/trajectory_eval/alignment.h"
@@ -51,7 +53,9 @@ absl::StatusOr<SlamEvalResult> EvaluateOnSimulator(const SimEvalOptions& options
     if (t->keyframe_reason == KeyframeReason::kRotation) ++r.rotation_keyframes;
     switch (t->state) {
       case TrackingState::kOk:
+        if (!ever_ok) r.first_ok_frame = static_cast<int>(f.index);
         ever_ok = true;
+        r.estimate_map.push_back((*vo)->num_resets());
         ++r.ok_frames;
         r.estimate.stamps_s.push_back(f.stamp_s);
         r.estimate.poses.push_back(t->T_map_camera);
@@ -101,8 +105,78 @@ absl::StatusOr<SlamEvalResult> EvaluateOnSimulator(const SimEvalOptions& options
     absl::StatusOr<trajectory_eval::ApeResult> b =
         trajectory_eval::ComputeApe(r.truth, odom_traj, ape);
     if (b.ok()) r.odometry_ate_rmse_m = b->stats.rmse;
+    if (absl::Status s = ComputeSim3Ate(r.truth, vo_options.visual_only.enabled, &r); !s.ok())
+      return s;
   }
   return r;
+}
+
+absl::Status ComputeSim3Ate(const trajectory_eval::Trajectory& reference, bool single_map,
+                            SlamEvalResult* r) {
+  r->sim3_ate_rmse_m = r->sim3_static_rmse_m = 0;
+  r->sim3_ate_frames = 0;
+  trajectory_eval::Trajectory est;
+  if (single_map && r->estimate_map.size() == r->estimate.size() && !r->estimate.empty()) {
+    std::map<int, int> count;
+    for (int m : r->estimate_map) ++count[m];
+    int best = count.begin()->first;
+    for (const auto& [m, n] : count)
+      if (n > count[best]) best = m;
+    for (size_t i = 0; i < r->estimate.size(); ++i) {
+      if (r->estimate_map[i] != best) continue;
+      est.stamps_s.push_back(r->estimate.stamps_s[i]);
+      est.poses.push_back(r->estimate.poses[i]);
+    }
+  } else {
+    est = r->estimate;
+  }
+  if (est.size() < 3) return absl::OkStatus();
+  trajectory_eval::ApeOptions ape;
+  ape.alignment.mode = trajectory_eval::AlignmentMode::kSim3;
+  absl::StatusOr<trajectory_eval::ApeResult> a = trajectory_eval::ComputeApe(reference, est, ape);
+  if (!a.ok() && absl::IsFailedPrecondition(a.status())) {
+    // Collinear truth positions (a straight corridor): Umeyama is degenerate.
+    // Both trajectories are taken relative to their first pose (evo's
+    // --align_origin) and the least-squares scale s = Σ p_ref·p_est / Σ |p_est|²
+    // is applied.
+    ape.alignment.mode = trajectory_eval::AlignmentMode::kNone;
+    absl::StatusOr<trajectory_eval::ApeResult> b = trajectory_eval::ComputeApe(reference, est, ape);
+    if (!b.ok() || b->synced.ref.size() < 3) return absl::OkStatus();
+    const trajectory_eval::Trajectory &ref = b->synced.ref, &e = b->synced.est;
+    std::vector<Eigen::Vector3d> pr, pe;
+    for (size_t i = 0; i < ref.size(); ++i) {
+      pr.push_back((ref.poses[0].inverse() * ref.poses[i]).translation());
+      pe.push_back((e.poses[0].inverse() * e.poses[i]).translation());
+    }
+    double num = 0, den = 0;
+    for (size_t i = 0; i < pr.size(); ++i) {
+      num += pr[i].dot(pe[i]);
+      den += pe[i].squaredNorm();
+    }
+    const double scale = den > 0 ? num / den : 0.0;
+    double sse = 0, sse_static = 0;
+    for (size_t i = 0; i < pr.size(); ++i) {
+      sse += (pr[i] - scale * pe[i]).squaredNorm();
+      sse_static += pr[i].squaredNorm();
+    }
+    r->sim3_ate_rmse_m = std::sqrt(sse / static_cast<double>(pr.size()));
+    r->sim3_static_rmse_m = std::sqrt(sse_static / static_cast<double>(pr.size()));
+    r->sim3_ate_frames = static_cast<int>(pr.size());
+    r->sim3_alignment = "origin + scale (collinear positions)";
+    return absl::OkStatus();
+  }
+  if (!a.ok()) return absl::IsInvalidArgument(a.status()) ? absl::OkStatus() : a.status();
+  r->sim3_alignment = "Sim(3)";
+  r->sim3_ate_rmse_m = a->stats.rmse;
+  r->sim3_ate_frames = static_cast<int>(a->stats.count);
+  const trajectory_eval::Trajectory& ref = a->synced.ref;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < ref.size(); ++i) mean += ref.position(i);
+  mean /= static_cast<double>(ref.size());
+  double sse = 0;
+  for (size_t i = 0; i < ref.size(); ++i) sse += (ref.position(i) - mean).squaredNorm();
+  r->sim3_static_rmse_m = std::sqrt(sse / static_cast<double>(ref.size()));
+  return absl::OkStatus();
 }
 
 std::string FormatSlamEval(const std::string& title, const SlamEvalResult& r) {
@@ -110,11 +184,13 @@ std::string FormatSlamEval(const std::string& title, const SlamEvalResult& r) {
   const double max_ms = ms.empty() ? 0 : *std::max_element(ms.begin(), ms.end());
   return absl::StrFormat(
       "%s: %d frames over %.1f m; OK %d, lost %d (resets %d), not initialized %d; ATE RMSE "
-      "%.3f m (alignment %s; odometry only %.3f m), max %.3f m; keyframes %d in map (%d inserted, %d "
+      "%.3f m (alignment %s; odometry only %.3f m), max %.3f m; Sim(3) ATE RMSE %.3f m over %d "
+      "frames (%s; motionless estimate %.3f m); keyframes %d in map (%d inserted, %d "
       "by rotation); map points %d (%.1f %% within 0.10 m of a surface); Track median %.1f ms, "
       "max %.1f ms",
       title, r.frames, r.distance_m, r.ok_frames, r.lost_frames, r.resets,
-      r.not_initialized_frames, r.ate_rmse_m, r.ate_alignment, r.odometry_ate_rmse_m, r.ate.max, r.keyframes,
+      r.not_initialized_frames, r.ate_rmse_m, r.ate_alignment, r.odometry_ate_rmse_m, r.ate.max, r.sim3_ate_rmse_m,
+      r.sim3_ate_frames, r.sim3_alignment, r.sim3_static_rmse_m, r.keyframes,
       r.keyframes_inserted, r.rotation_keyframes, r.map_points, 100 * r.map_points_on_surface,
       Median(ms), max_ms);
 }

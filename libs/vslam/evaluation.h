@@ -3,11 +3,12 @@
 // simulator's ground truth.
 //
 // Figures: ATE (absolute trajectory error of the camera position, SE(3)
-// Umeyama alignment — the scale is metric from odometry — libs/trajectory_eval
-// with evo's conventions) over the frames tracked OK; the same for the
-// odometry-only camera trajectory as a baseline; tracking losses; keyframe and
-// map-point counts (paper 002 Table 4); the fraction of map points within
-// 0.10 m of a true surface; per-frame tracking time.
+// Umeyama alignment — the scale is metric from odometry — and Sim(3) as for
+// monocular SLAM; libs/trajectory_eval with evo's conventions) over the frames
+// tracked OK; the same for the odometry-only camera trajectory as a baseline;
+// tracking losses; keyframe and map-point counts (paper 002 Table 4); the
+// fraction of map points within 0.10 m of a true surface; per-frame tracking
+// time. The TUM RGB-D evaluation (no odometry) is in tum_evaluation.h.
 #pragma once
 
 #include <string>
@@ -44,6 +45,21 @@ struct SlamEvalResult {
   std::string ate_alignment = "SE(3)";
   trajectory_eval::Statistics ate;
   double odometry_ate_rmse_m = 0.0;  // same frames, camera from odometry only
+  // Sim(3)-aligned ATE over the OK frames of ONE map (the one with most OK
+  // frames: a visual-only map restarts with a new scale after a reset; with
+  // odometry `map` is continuous and all OK frames count). [m]
+  double sim3_ate_rmse_m = 0.0;
+  int sim3_ate_frames = 0;         // frames in that ATE
+  // "Sim(3)", or for collinear truth positions (Umeyama degenerate) "origin +
+  // scale (collinear positions)": both relative to their first pose, then the
+  // least-squares scale.
+  std::string sim3_alignment = "Sim(3)";
+  // The same ATE of a motionless estimate (RMS distance of the truth
+  // positions from their mean): what Sim(3) alignment gives a trajectory
+  // shrunk to a point; an estimate must beat it to carry information. [m]
+  double sim3_static_rmse_m = 0.0;
+  int first_ok_frame = -1;         // index of the first frame tracked OK (-1: never)
+  std::vector<int> estimate_map;   // per estimate entry: resets before it (map number)
   double map_points_on_surface = 0.0;  // fraction within 0.10 m of a true surface
   std::vector<double> track_ms;        // wall time of each Track call [ms]
   std::vector<bool> keyframe_frame;    // per frame: a keyframe was inserted
@@ -52,6 +68,13 @@ struct SlamEvalResult {
 };
 
 absl::StatusOr<SlamEvalResult> EvaluateOnSimulator(const SimEvalOptions& options);
+
+// Fills sim3_ate_rmse_m / sim3_ate_frames of `r` from r.estimate against
+// `reference` (associated by stamp, evo's 0.02 s): all OK frames when
+// `single_map` is false, else those of the map with most OK frames. Fewer
+// than 3 associated frames leave the fields at 0.
+absl::Status ComputeSim3Ate(const trajectory_eval::Trajectory& reference, bool single_map,
+                            SlamEvalResult* r);
 
 // One-paragraph summary of a result (for logs and the CLI).
 std::string FormatSlamEval(const std::string& title, const SlamEvalResult& r);

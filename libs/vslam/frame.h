@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "libs/bow/bow_vector.h"
 #include "libs/vision/orb_extractor.h"
 #include "libs/vslam/camera.h"
 
@@ -56,6 +57,10 @@ struct Frame {
   std::vector<int64_t> map_points;
   // Camera pose: T_cw maps map (world) points into this camera's optical frame.
   Eigen::Isometry3d T_cw = Eigen::Isometry3d::Identity();
+  // Bag of words and direct index (see KeyFrame::bow); computed by the
+  // tracker only when needed (keyframe insertion, relocalization).
+  bow::BowVector bow;
+  bow::FeatureVector bow_features;
 
   size_t size() const { return keypoints.size(); }
   Eigen::Isometry3d T_map_camera() const { return T_cw.inverse(); }

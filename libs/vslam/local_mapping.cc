@@ -91,4 +91,10 @@ LocalMappingStats LocalMapper::ProcessKeyFrame(const PinholeCamera& camera, int6
   return stats;
 }
 
+LoopClosureEvent LocalMapper::CloseLoop(const PinholeCamera& camera, int64_t keyframe_id,
+                                        const bow::KeyframeDatabase* database, Map* map) {
+  loop_closer.options = options.loop_closing;
+  return loop_closer.ProcessKeyFrame(camera, keyframe_id, database, &options.ba, map);
+}
+
 }  // namespace signmap::vslam

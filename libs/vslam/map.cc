@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <unordered_map>
 
+#include "absl/strings/str_cat.h"
+
 namespace signmap::vslam {
 
 int KeyFrame::NumTrackedPoints(int min_observations) const {
@@ -27,6 +29,8 @@ KeyFrame& Map::AddKeyFrame(const Frame& frame, const Pose2D& odometry) {
   kf.pyramid = frame.pyramid;
   kf.map_points.assign(frame.keypoints.size(), -1);
   kf.odometry = odometry;
+  kf.bow = frame.bow;
+  kf.bow_features = frame.bow_features;
   kf.map = this;
   return keyframes_.emplace(kf.id, std::move(kf)).first->second;
 }
@@ -165,6 +169,65 @@ std::vector<std::pair<int64_t, int>> Map::Covisible(int64_t keyframe_id, size_t 
   });
   if (max_count > 0 && out.size() > max_count) out.resize(max_count);
   return out;
+}
+
+void Map::CopyFrom(const Map& other) {
+  if (&other == this) return;
+  keyframes_ = other.keyframes_;
+  points_ = other.points_;
+  for (auto& [id, kf] : keyframes_) {
+    kf.descriptors = kf.descriptors.clone();
+    kf.map = this;
+  }
+  for (auto& [id, p] : points_) p.descriptor = p.descriptor.clone();
+  next_keyframe_id_ = other.next_keyframe_id_;
+  next_point_id_ = other.next_point_id_;
+}
+
+absl::Status Map::InsertKeyFrame(KeyFrame keyframe) {
+  const std::string where = absl::StrCat("keyframe ", keyframe.id);
+  if (keyframe.id < 0) return absl::InvalidArgumentError(absl::StrCat(where, ": id must be >= 0"));
+  if (keyframes_.count(keyframe.id))
+    return absl::AlreadyExistsError(absl::StrCat(where, ": id already in the map"));
+  const size_t n = keyframe.keypoints.size();
+  if (keyframe.uv.size() != n || static_cast<size_t>(keyframe.descriptors.rows) != n ||
+      keyframe.map_points.size() != n)
+    return absl::InvalidArgumentError(absl::StrCat(
+        where, ": keypoints (", n, "), uv (", keyframe.uv.size(), "), descriptors rows (",
+        keyframe.descriptors.rows, ") and map_points (", keyframe.map_points.size(),
+        ") must have the same size"));
+  if (n > 0 && (keyframe.descriptors.type() != CV_8UC1 || keyframe.descriptors.cols != 32))
+    return absl::InvalidArgumentError(absl::StrCat(where, ": descriptors must be CV_8UC1 x 32"));
+  for (int64_t pid : keyframe.map_points)
+    if (pid != -1)
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, ": map_points must be -1 (link with AddObservation)"));
+  if (!keyframe.T_cw.matrix().allFinite())
+    return absl::InvalidArgumentError(absl::StrCat(where, ": T_cw is not finite"));
+  keyframe.descriptors = keyframe.descriptors.clone();
+  keyframe.map = this;
+  next_keyframe_id_ = std::max(next_keyframe_id_, keyframe.id + 1);
+  const int64_t id = keyframe.id;
+  keyframes_.emplace(id, std::move(keyframe));
+  return absl::OkStatus();
+}
+
+absl::Status Map::InsertMapPoint(MapPoint point) {
+  const std::string where = absl::StrCat("point ", point.id);
+  if (point.id < 0) return absl::InvalidArgumentError(absl::StrCat(where, ": id must be >= 0"));
+  if (points_.count(point.id))
+    return absl::AlreadyExistsError(absl::StrCat(where, ": id already in the map"));
+  if (!point.p_w.allFinite())
+    return absl::InvalidArgumentError(absl::StrCat(where, ": p_w is not finite"));
+  if (point.descriptor.rows != 1 || point.descriptor.cols != 32 ||
+      point.descriptor.type() != CV_8UC1)
+    return absl::InvalidArgumentError(absl::StrCat(where, ": descriptor must be 1 x 32 CV_8UC1"));
+  point.descriptor = point.descriptor.clone();
+  point.observations.clear();
+  next_point_id_ = std::max(next_point_id_, point.id + 1);
+  const int64_t id = point.id;
+  points_.emplace(id, std::move(point));
+  return absl::OkStatus();
 }
 
 void Map::Clear() {

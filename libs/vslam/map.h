@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "absl/status/status.h"
+#include "libs/bow/bow_vector.h"
 #include "libs/common/sensor_types.h"
 #include "libs/vslam/frame.h"
 
@@ -50,6 +52,13 @@ struct KeyFrame {
   // prior in local BA against monocular scale drift.
   bool has_odometry_prior = false;
   Eigen::Isometry3d T_cw_odometry = Eigen::Isometry3d::Identity();
+  // Bag of words of `descriptors` (libs/bow, the tracker's vocabulary),
+  // L1-normalised TF-IDF; `bow_features` is the direct index (node at the
+  // tracker's direct-index level → keypoint indices) for guided matching.
+  // Both empty when the tracker runs without a vocabulary. Filled when the
+  // keyframe is made (Frame::bow is copied by AddKeyFrame).
+  bow::BowVector bow;
+  bow::FeatureVector bow_features;
 
   Eigen::Vector3d CameraCentre() const { return T_cw.inverse().translation(); }
   int NumTrackedPoints(int min_observations = 1) const;  // filled by Map
@@ -61,6 +70,17 @@ class Map {
   Map() = default;
   Map(const Map&) = delete;
   Map& operator=(const Map&) = delete;
+
+  // Replaces this map by a deep copy of `other` (ids, poses, points,
+  // descriptors, BoW vectors; the keyframes' back-pointers point here).
+  void CopyFrom(const Map& other);
+
+  // Stored data (map_io.h): a keyframe / point with its id kept. The
+  // keyframe's map_points must be -1 (links are made by AddObservation);
+  // ALREADY_EXISTS for a used id, INVALID_ARGUMENT for a negative id or
+  // inconsistent sizes (keypoints, uv, descriptors rows, map_points).
+  absl::Status InsertKeyFrame(KeyFrame keyframe);
+  absl::Status InsertMapPoint(MapPoint point);
 
   // A keyframe copied from `frame` (its map-point associations are NOT
   // registered as observations: call AddObservation for each).

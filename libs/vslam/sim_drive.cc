@@ -32,7 +32,9 @@ absl::StatusOr<std::unique_ptr<SimDrive>> SimDrive::Create(const SimDriveOptions
   ro.odometry_noise = ro.odometry_noise.Scaled(o.odometry_noise_scale);
   d->robot_ = std::make_unique<sim::DiffDriveRobot>(d->world_, ro, d->world_.start);
   std::vector<Eigen::Vector2d> path = {{d->world_.start.x_m, d->world_.start.y_m}};
-  path.insert(path.end(), d->world_.tour.begin(), d->world_.tour.end());
+  if (o.laps < 1) return absl::InvalidArgumentError("sim drive: laps must be >= 1");
+  for (int lap = 0; lap < o.laps; ++lap)
+    path.insert(path.end(), d->world_.tour.begin(), d->world_.tour.end());
   sim::PathFollowerOptions fo;
   fo.cruise_speed_m_s = o.cruise_speed_m_s;
   d->follower_ = std::make_unique<sim::PathFollower>(path, fo);

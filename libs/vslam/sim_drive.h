@@ -33,6 +33,9 @@ struct SimDriveOptions {
   CameraIntrinsics intrinsics;  // 640x480, f = 525, no distortion
   sim::CameraMount mount;       // pan stays at mount.pan_rad
   double cruise_speed_m_s = 0.5;
+  // The tour is driven this many times (a closed tour such as `loop`'s
+  // revisits its start: loop closing).
+  int laps = 1;
 };
 
 struct SimFrame {

@@ -46,6 +46,7 @@ absl::Status VisualOdometryOptions::Validate() const {
   if (absl::Status s = orb.Validate(); !s.ok()) return s;
   if (absl::Status s = initializer.Validate(); !s.ok()) return s;
   if (absl::Status s = keyframes.Validate(); !s.ok()) return s;
+  if (absl::Status s = visual_only.Validate(); !s.ok()) return s;
   if (!T_base_camera.matrix().allFinite())
     return absl::InvalidArgumentError("vo: T_base_camera is not finite");
   if (!(init_min_baseline_m > 0))
@@ -58,6 +59,13 @@ absl::Status VisualOdometryOptions::Validate() const {
   if (local_keyframes < 1) return absl::InvalidArgumentError("vo: local_keyframes must be >= 1");
   if (lost_frames_before_reset < 1)
     return absl::InvalidArgumentError("vo: lost_frames_before_reset must be >= 1");
+  if (absl::Status s = relocalization.Validate(); !s.ok()) return s;
+  if (!(relocalization_check_ratio >= 0.0 && relocalization_check_ratio <= 1.0))
+    return absl::InvalidArgumentError("vo: relocalization_check_ratio must be in [0, 1]");
+  if (relocalization_max_lost_frames < 1)
+    return absl::InvalidArgumentError("vo: relocalization_max_lost_frames must be >= 1");
+  if (bow_direct_index_levels_up < 0)
+    return absl::InvalidArgumentError("vo: bow_direct_index_levels_up must be >= 0");
   if (!(pnp_threshold_px > 0) || pnp_iterations < 1)
     return absl::InvalidArgumentError("vo: pnp_threshold_px and pnp_iterations must be > 0");
   return absl::OkStatus();
@@ -71,8 +79,9 @@ absl::StatusOr<std::unique_ptr<VisualOdometry>> VisualOdometry::Create(
   absl::StatusOr<std::unique_ptr<vision::OrbExtractor>> extractor =
       vision::CreateOrbExtractor(options.orb);
   if (!extractor.ok()) return extractor.status();
-  return std::unique_ptr<VisualOdometry>(
-      new VisualOdometry(options, *camera, *std::move(extractor)));
+  std::unique_ptr<VisualOdometry> vo(new VisualOdometry(options, *camera, *std::move(extractor)));
+  if (absl::Status s = vo->InitBow(); !s.ok()) return s;  // tracker_bow.cc
+  return vo;
 }
 
 VisualOdometry::VisualOdometry(const VisualOdometryOptions& options, PinholeCamera camera,
@@ -87,12 +96,14 @@ Eigen::Isometry3d VisualOdometry::OdometryCameraDelta(const Pose2D& a, const Pos
 }
 
 void VisualOdometry::SetOdometryPrior(KeyFrame* kf) const {
-  kf->has_odometry_prior = true;
+  kf->has_odometry_prior = !options_.visual_only.enabled;
+  if (options_.visual_only.enabled) return;
   kf->T_cw_odometry = (T_map_odom_ * BaseIso(kf->odometry) * options_.T_base_camera).inverse();
 }
 
 void VisualOdometry::Reset() {
   map_.Clear();
+  SyncKeyframeDatabase();
   mapper_.Reset();
   initialized_ = false;
   init_ref_.reset();
@@ -124,7 +135,9 @@ absl::StatusOr<TrackResult> VisualOdometry::Track(double stamp_s, const cv::Mat&
   result.num_features = static_cast<int>(frame.size());
   // Motion prior from odometry.
   Eigen::Isometry3d T_map_cam_pred;
-  if (last_odometry_) {
+  if (options_.visual_only.enabled) {
+    T_map_cam_pred = velocity_model_.Predict();  // motion_model.h
+  } else if (last_odometry_) {
     T_map_cam_pred = last_T_map_camera_ * OdometryCameraDelta(*last_odometry_, odometry);
   } else {
     T_map_cam_pred = BaseIso(odometry) * options_.T_base_camera;  // map = odom
@@ -137,20 +150,33 @@ absl::StatusOr<TrackResult> VisualOdometry::Track(double stamp_s, const cv::Mat&
     result.state = initialized_ ? TrackingState::kLost : TrackingState::kNotInitialized;
     result.reason = absl::StrFormat("textureless image: %d features < %d", frame.size(),
                                     options_.min_features);
-    if (initialized_ && ++lost_count_ >= options_.lost_frames_before_reset) Reset();
+    if (initialized_ && ++lost_count_ >= LostFramesBeforeReset()) Reset();
   } else if (!initialized_) {
     TryInitialize(frame, odometry, T_map_cam_pred, &result);
   } else {
-    TrackLocalMap(frame, T_map_cam_pred, &result);
+    if (!need_relocalization_) TrackLocalMap(frame, T_map_cam_pred, &result);
+    if (result.state == TrackingState::kOk && keyframe_db_ != nullptr &&
+        result.num_tracked < options_.relocalization_check_ratio * last_num_tracked_)
+      VerifyByRelocalization(frame, odometry, &result);
+    // Relocalization (tracker_bow.cc) when tracking with the prior failed.
+    if (result.state != TrackingState::kOk && keyframe_db_ != nullptr)
+      TryRelocalize(frame, odometry, &result);
     if (result.state == TrackingState::kOk) {
       lost_count_ = 0;
-      InsertKeyframe(frame, odometry, &result);
+      if (options_.localization_only) {
+        FollowReferenceKeyframe(frame);
+      } else {
+        InsertKeyframe(frame, odometry, &result);
+      }
+      result.reference_keyframe_id = reference_keyframe_id_;
       last_frame_ = std::move(frame);
-    } else if (++lost_count_ >= options_.lost_frames_before_reset) {
+    } else if (++lost_count_ >= LostFramesBeforeReset()) {
       Reset();
     }
   }
   last_T_map_camera_ = result.T_map_camera;
+  last_num_tracked_ = result.state == TrackingState::kOk ? result.num_tracked : 0;
+  velocity_model_.Update(result.T_map_camera, result.state == TrackingState::kOk);
   return result;
 }
 
@@ -169,7 +195,14 @@ void VisualOdometry::TryInitialize(Frame& frame, const Pose2D& odometry,
   }
   const Eigen::Isometry3d T_c1_c2_odom = OdometryCameraDelta(init_ref_odometry_, odometry);
   const double baseline = T_c1_c2_odom.translation().norm();
-  if (baseline < options_.init_min_baseline_m) {
+  const bool visual_only = options_.visual_only.enabled;
+  if (visual_only && frame.index - init_ref_->index < options_.visual_only.init_min_frames) {
+    result->reason = absl::StrFormat("initializing: %d frames since the reference < %d",
+                                     frame.index - init_ref_->index,
+                                     options_.visual_only.init_min_frames);
+    return;
+  }
+  if (!visual_only && baseline < options_.init_min_baseline_m) {
     result->reason = absl::StrFormat("initializing: baseline %.2f m < %.2f m (no motion)",
                                      baseline, options_.init_min_baseline_m);
     return;
@@ -195,8 +228,8 @@ void VisualOdometry::TryInitialize(Frame& frame, const Pose2D& odometry,
   const Eigen::Isometry3d T_c2_c1_odom = T_c1_c2_odom.inverse();
   const double rot_err = RotationDeg(tv->T_c2_c1.linear().transpose() * T_c2_c1_odom.linear());
   const double dir_err = AngleBetweenDeg(tv->T_c2_c1.translation(), T_c2_c1_odom.translation());
-  if (rot_err > options_.init_max_rotation_error_deg ||
-      dir_err > options_.init_max_direction_error_deg) {
+  if (!visual_only && (rot_err > options_.init_max_rotation_error_deg ||
+                       dir_err > options_.init_max_direction_error_deg)) {
     set_reference(absl::StrFormat(
         "initializing: two-view motion disagrees with odometry (rotation %.1f deg, direction "
         "%.1f deg), reference replaced",
@@ -204,7 +237,10 @@ void VisualOdometry::TryInitialize(Frame& frame, const Pose2D& odometry,
     return;
   }
   // Metric scale from odometry; map points in `map`.
-  const double scale = baseline;
+  // (visual_only: median depth of the initial points = init_median_depth.)
+  const double scale = visual_only ? MedianDepthScale(tv->points_c1, tv->triangulated,
+                                                      options_.visual_only.init_median_depth)
+                                   : baseline;
   Eigen::Isometry3d T21 = tv->T_c2_c1;
   T21.translation() *= scale;
   init_ref_->T_cw = init_ref_T_map_camera_.inverse();
@@ -243,6 +279,8 @@ void VisualOdometry::TryInitialize(Frame& frame, const Pose2D& odometry,
   }
   result->mapping.new_points = static_cast<int>(map_.num_points());
   initialized_ = ever_initialized_ = true;
+  IndexKeyFrame(kf1_id);  // BoW vectors + database (tracker_bow.cc)
+  IndexKeyFrame(kf2_id);
   init_ref_.reset();
   last_keyframe_id_ = reference_keyframe_id_ = kf2_id;
   last_keyframe_index_ = frame.index;
@@ -376,15 +414,17 @@ void VisualOdometry::TrackLocalMap(Frame& frame, const Eigen::Isometry3d& T_map_
     inliers = refine(&T_cw);
   }
   frame.T_cw = T_cw;
-  for (int64_t pid : visible) ++map_.point(pid)->visible;
+  if (!options_.localization_only)
+    for (int64_t pid : visible) ++map_.point(pid)->visible;
   if (inliers < options_.min_tracked) {
     result->reason = absl::StrFormat("too few inliers after pose refinement: %d < %d", inliers,
                                      options_.min_tracked);
     std::fill(frame.map_points.begin(), frame.map_points.end(), -1);
     return;
   }
-  for (int64_t pid : frame.map_points)
-    if (pid >= 0) ++map_.point(pid)->found;
+  if (!options_.localization_only)
+    for (int64_t pid : frame.map_points)
+      if (pid >= 0) ++map_.point(pid)->found;
   result->state = TrackingState::kOk;
   result->num_tracked = inliers;
   result->T_map_camera = frame.T_map_camera();
@@ -405,7 +445,16 @@ void VisualOdometry::InsertKeyframe(Frame& frame, const Pose2D& odometry, TrackR
   kf.map_points = frame.map_points;  // registered by the mapper
   SetOdometryPrior(&kf);
   const int64_t kf_id = kf.id;
+  IndexKeyFrame(kf_id);  // BoW vector + database (tracker_bow.cc)
   result->mapping = mapper_.ProcessKeyFrame(camera_, kf_id, &map_);
+  SyncKeyframeDatabase();  // keyframes culled by local mapping leave the database
+  // Loop closing (loop_closing.h, options.mapping.loop_closing): a correction
+  // moves `map` against `odom`; later keyframes' odometry priors follow it.
+  result->mapping.loop = mapper_.CloseLoop(camera_, kf_id, keyframe_db_.get(), &map_);
+  if (result->mapping.loop.closed) {
+    T_map_odom_ = result->mapping.loop.correction_stats.correction * T_map_odom_;
+    SyncKeyframeDatabase();
+  }
   // The keyframe pose may have moved in local BA: the frame follows it.
   frame.T_cw = map_.keyframe(kf_id)->T_cw;
   frame.map_points = map_.keyframe(kf_id)->map_points;

@@ -21,6 +21,19 @@
 //    the pose is refined again.
 //  * Keyframes: keyframe_policy.h; each keyframe goes through local mapping
 //    (local_mapping.h: observations, culling, triangulation, local BA).
+//  * Bag of words (when a vocabulary is given): every keyframe gets its BoW
+//    vector and direct index (KeyFrame::bow, bow_features) and is indexed in
+//    the tracker's bow::KeyframeDatabase (keyframe_database(); keyframe id =
+//    database id; keyframes that leave the map are erased from it).
+//  * Relocalization (relocalizer.h, needs the vocabulary): when tracking with
+//    the odometry prior fails, the frame is relocalized against the keyframe
+//    database; TrackResult::relocalized_keyframe_id names the keyframe. The
+//    map is reset only after relocalization_max_lost_frames LOST frames
+//    (lost_frames_before_reset without a vocabulary).
+//  * Localization-only mode (options.localization_only, Create with a Map):
+//    tracks against the given map without inserting keyframes or changing
+//    points (not even their visible/found counters); no initialization —
+//    every frame is relocalized until one succeeds; never resets.
 //
 // Bad input (empty image, wrong size or type, stamp not increasing, NaN/Inf
 // odometry) gives INVALID_ARGUMENT and leaves the state untouched. Not
@@ -31,10 +44,13 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "libs/bow/keyframe_database.h"
+#include "libs/bow/vocabulary.h"
 #include "libs/common/sensor_types.h"
 #include "libs/vision/orb_extractor.h"
 #include "libs/vslam/camera.h"
@@ -43,6 +59,8 @@
 #include "libs/vslam/keyframe_policy.h"
 #include "libs/vslam/local_mapping.h"
 #include "libs/vslam/map.h"
+#include "libs/vslam/relocalizer.h"
+#include "libs/vslam/motion_model.h"
 
 namespace signmap::vslam {
 
@@ -60,6 +78,10 @@ struct VisualOdometryOptions {
   }();
   KeyframePolicyOptions keyframes;
   LocalMappingOptions mapping;
+  // Without wheel odometry (motion_model.h): constant-velocity prior,
+  // initialization by parallax, scale from the initial median depth; the
+  // odometry argument of Track is then ignored (pass Pose2D{}).
+  VisualOnlyOptions visual_only;
 
   double init_min_baseline_m = 0.25;  // camera displacement by odometry before trying
   int init_max_frames = 30;           // a reference older than this is replaced
@@ -75,6 +97,24 @@ struct VisualOdometryOptions {
   // PnP: RANSAC reprojection threshold [px], iterations.
   double pnp_threshold_px = 4.0;
   int pnp_iterations = 100;
+
+  // Bag of words. `vocabulary` wins over `vocabulary_path` (a .bowv or DBoW3
+  // file, keyframe_bow.h; the simulator one is SimVocabularyPath()). Neither:
+  // no BoW, no relocalization (LOST frames count towards a reset).
+  std::shared_ptr<const bow::Vocabulary> vocabulary;
+  std::string vocabulary_path;
+  int bow_direct_index_levels_up = 2;  // direct index this many levels above the words
+  RelocalizerOptions relocalization;
+  // With a vocabulary: LOST frames (relocalization failing) before the map
+  // is reset. Ignored in localization-only mode (never resets).
+  int relocalization_max_lost_frames = 30;
+  // A frame tracked with fewer inliers than this fraction of the previous
+  // frame's is checked by relocalization (a kidnap onto a look-alike place
+  // can "track" at the wrong place); the relocalized pose replaces the
+  // tracked one when it has more inliers. 0 = off.
+  double relocalization_check_ratio = 0.3;
+  // Track against a fixed map (Create(options, map)); needs a vocabulary.
+  bool localization_only = false;
 
   absl::Status Validate() const;  // INVALID_ARGUMENT naming the field
 };
@@ -95,6 +135,12 @@ struct TrackResult {
   bool initialized_now = false;
   int num_features = 0;
   int num_tracked = 0;  // map points matched and inlier after refinement
+  // Relocalization: attempted this frame, and the keyframe it relocalized
+  // against (-1 = none); when it failed, `reason` starts with
+  // "relocalization failed: ".
+  bool relocalization_attempted = false;
+  int64_t relocalized_keyframe_id = -1;
+  int64_t reference_keyframe_id = -1;  // the tracker's reference keyframe (OK frames)
   LocalMappingStats mapping;  // when keyframe_inserted
 };
 
@@ -102,12 +148,24 @@ class VisualOdometry {
  public:
   static absl::StatusOr<std::unique_ptr<VisualOdometry>> Create(
       const VisualOdometryOptions& options);
+  // Starts from a copy of `map` (e.g. built by map_io.h's BuildMap from stored
+  // data, or another tracker's map()): keyframes without a BoW vector get one,
+  // all are indexed. Needs a vocabulary; INVALID_ARGUMENT for an empty map.
+  // With options.localization_only the map is never changed.
+  static absl::StatusOr<std::unique_ptr<VisualOdometry>> Create(
+      const VisualOdometryOptions& options, const Map& map);
 
   // One frame: `image` CV_8UC1 (or CV_8UC3) of the intrinsics' size,
   // `odometry` base_link in odom at stamp_s. See the file comment for errors.
   absl::StatusOr<TrackResult> Track(double stamp_s, const cv::Mat& image, const Pose2D& odometry);
 
   const Map& map() const { return map_; }
+  // The BoW vocabulary and keyframe database (null without a vocabulary).
+  // Database ids are keyframe ids. Query from the tracker's thread (or
+  // concurrently: the database is internally locked).
+  const std::shared_ptr<const bow::Vocabulary>& vocabulary() const { return vocabulary_; }
+  const bow::KeyframeDatabase* keyframe_database() const { return keyframe_db_.get(); }
+  int direct_index_level() const { return direct_index_level_; }
   const VisualOdometryOptions& options() const { return options_; }
   int num_resets() const { return resets_; }
 
@@ -123,12 +181,29 @@ class VisualOdometry {
   void InsertKeyframe(Frame& frame, const Pose2D& odometry, TrackResult* result);
   void Reset();
   void SetOdometryPrior(KeyFrame* kf) const;
+  // BoW bookkeeping (keyframe_bow.h).
+  absl::Status InitBow();
+  void IndexKeyFrame(int64_t keyframe_id);
+  void SyncKeyframeDatabase();
+  // Relocalizes `frame`; on success sets the tracking state from it.
+  void TryRelocalize(Frame& frame, const Pose2D& odometry, TrackResult* result);
+  void VerifyByRelocalization(Frame& frame, const Pose2D& odometry, TrackResult* result);
+  void AcceptRelocalization(Frame& frame, const Pose2D& odometry, const RelocalizationResult& r,
+                            TrackResult* result);
+  int LostFramesBeforeReset() const;
+  void FollowReferenceKeyframe(const Frame& frame);
 
   VisualOdometryOptions options_;
   PinholeCamera camera_;
   std::unique_ptr<vision::OrbExtractor> extractor_;
   Map map_;
   LocalMapper mapper_;
+  std::shared_ptr<const bow::Vocabulary> vocabulary_;
+  std::unique_ptr<bow::KeyframeDatabase> keyframe_db_;
+  std::set<int64_t> indexed_keyframes_;
+  int direct_index_level_ = 0;
+  bool need_relocalization_ = false;  // localization mode: no pose yet
+  int last_num_tracked_ = 0;          // inliers of the previous frame (0 unless OK)
 
   int64_t next_index_ = 0;
   std::optional<double> last_stamp_;
@@ -140,6 +215,7 @@ class VisualOdometry {
   std::optional<Frame> init_ref_;
   Pose2D init_ref_odometry_;
   Eigen::Isometry3d init_ref_T_map_camera_ = Eigen::Isometry3d::Identity();
+  ConstantVelocityModel velocity_model_;  // visual_only prior
   // Tracking.
   std::optional<Frame> last_frame_;
   int64_t last_keyframe_id_ = -1;

@@ -24,7 +24,10 @@ struct TriangulationCheck {
   // χ²(2 dof) at 95 %).
   double max_chi2 = 5.991;
   // Minimum angle between the two rays [deg]; below it depth is unreliable.
-  double min_parallax_deg = 2.0;
+  // 1 deg is about ORB-SLAM's cos-parallax limit 0.9998 (1.15 deg); 2 deg
+  // starved the map while the robot turned at the `loop` world's corners
+  // (few new points ahead, tracking lost for 17+ frames).
+  double min_parallax_deg = 1.0;
 };
 
 // Triangulates and checks; returns false when the point fails any test.

@@ -9,6 +9,13 @@
 // insertion"), and over keyframe frames (tracking + local mapping + local
 // BA). Goal (issue 5): median <= 20 ms.
 //
+// BM_Relocalize: CPU time of one relocalization attempt (relocalizer.h: BoW
+// vector + database query + matching + PnP RANSAC + refinement; ORB
+// extraction excluded) of 20 frames of a second drive (seed 2) against the
+// map the sequence builds with the committed vocabulary
+// ($SIGNMAP_SOURCE_DIR/libs/vslam/data). Counters: median / max ms and the
+// number of successful attempts.
+//
 //   vslam_bench [--benchmark_filter=...]   (env VSLAM_BENCH_FRAMES, default 200)
 #include <benchmark/benchmark.h>
 #include <time.h>
@@ -18,6 +25,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "libs/vslam/keyframe_bow.h"
+#include "libs/vslam/relocalizer.h"
 #include "libs/vslam/sim_drive.h"
 #include "libs/vslam/tracker.h"
 
@@ -110,6 +119,69 @@ void BM_TrackSequence(benchmark::State& state) {
   state.counters["lost"] = lost;
 }
 BENCHMARK(BM_TrackSequence)->Arg(0)->Arg(1)->ArgName("rotation_aware")->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_Relocalize(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const Sequence& seq = GetSequence();
+  absl::StatusOr<std::string> path = SimVocabularyPath();
+  if (seq.frames.empty() || !path.ok()) {
+    state.SkipWithError("no simulator frames or SIGNMAP_SOURCE_DIR unset");
+    return;
+  }
+  auto voc = LoadVocabularyFile(*path);
+  if (!voc.ok()) {
+    state.SkipWithError("vocabulary not loaded");
+    return;
+  }
+  VisualOdometryOptions o;
+  o.intrinsics = seq.intrinsics;
+  o.T_base_camera = seq.T_base_camera;
+  o.vocabulary = *voc;
+  auto vo = VisualOdometry::Create(o);
+  if (!vo.ok()) {
+    state.SkipWithError("VisualOdometry::Create failed");
+    return;
+  }
+  for (const SimFrame& f : seq.frames)
+    if (!(*vo)->Track(f.stamp_s, f.grey, f.odometry.pose_odom_base).ok()) return;
+  // Query frames: a second drive (other noise), every 10th frame.
+  SimDriveOptions d;
+  d.seed = 2;
+  auto drive = SimDrive::Create(d);
+  auto extractor = vision::CreateOrbExtractor(o.orb);
+  auto camera = PinholeCamera::Create(o.intrinsics);
+  if (!drive.ok() || !extractor.ok() || !camera.ok()) {
+    state.SkipWithError("setup failed");
+    return;
+  }
+  std::vector<Frame> queries;
+  SimFrame f;
+  for (int k = 0; k < static_cast<int>(seq.frames.size()) && (*drive)->Next(&f); ++k) {
+    if (k % 10 != 5) continue;
+    auto frame = MakeFrame(k, f.stamp_s, f.grey, **extractor, *camera);
+    if (frame.ok()) queries.push_back(*std::move(frame));
+  }
+  std::vector<double> ms;
+  int ok = 0;
+  for (auto _ : state) {
+    ms.clear();
+    ok = 0;
+    for (const Frame& q : queries) {
+      Frame frame = q;
+      const double t0 = ThreadCpuMs();
+      (void)ComputeFrameBow(**voc, (*vo)->direct_index_level(), &frame);
+      auto r = Relocalize(*camera, (*vo)->map(), *(*vo)->keyframe_database(), o.relocalization, &frame);
+      ms.push_back(ThreadCpuMs() - t0);
+      ok += r.ok() && r->ok;
+    }
+  }
+  state.counters["attempts"] = static_cast<double>(ms.size());
+  state.counters["success"] = ok;
+  state.counters["keyframes"] = static_cast<double>((*vo)->map().num_keyframes());
+  state.counters["median_ms"] = Median(ms);
+  state.counters["max_ms"] = Max(ms);
+}
+BENCHMARK(BM_Relocalize)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace signmap::vslam

@@ -7,7 +7,8 @@
 //     --images DIR            every .png/.jpg/.jpeg/.bmp/.pgm in DIR (sorted by name)
 //     --tum_rgb FILE          a TUM rgb.txt ("stamp path" lines)
 //     --sim_world NAME        simulator frames (libs/sim CameraRenderer) at
-//       [--sim_frames N=200]  N poses spread evenly along the world's tour
+//       [--sim_frames N=200]  N poses spread evenly along the world's tour;
+//                             NAME may be a comma-separated list (N per world)
 //     --from_dbow3 FILE       convert a DBoW3 .yml/.yml.gz vocabulary (no training)
 //   options:
 //     --k 10 --L 5            branching factor and depth (k^L words at most)
@@ -39,6 +40,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "libs/bow/sim_frames.h"
 #include "libs/bow/vocabulary_io.h"
 #include "libs/bow/vocabulary_trainer.h"
@@ -188,18 +190,21 @@ int main(int argc, char** argv) {
   std::vector<cv::Mat> descriptors;
   size_t total = 0;
   if (flags.count("sim_world")) {
-    auto world = signmap::sim::LoadWorld(Get(flags, "sim_world"));
-    if (!world.ok()) return Fail(world.status());
     if (sim_frames < 1) return Fail(absl::InvalidArgumentError("--sim_frames: must be >= 1"));
-    auto renderer = signmap::sim::CameraRenderer::Create(*world, signmap::sim::CameraOptions{});
-    if (!renderer.ok()) return Fail(renderer.status());
-    auto poses = bow::EvenTourPoses(*world, sim_frames);
-    if (!poses.ok()) return Fail(poses.status());
-    for (const bow::TourPose& p : *poses) {
-      auto f = bow::RenderFeatures(**renderer, **extractor, p.T_map_base, descriptors.size());
-      if (!f.ok()) return Fail(f.status());
-      total += f->descriptors.rows;
-      descriptors.push_back(f->descriptors);
+    const std::vector<std::string> world_names = absl::StrSplit(Get(flags, "sim_world"), ',');
+    for (const std::string& name : world_names) {
+      auto world = signmap::sim::LoadWorld(name);
+      if (!world.ok()) return Fail(world.status());
+      auto renderer = signmap::sim::CameraRenderer::Create(*world, signmap::sim::CameraOptions{});
+      if (!renderer.ok()) return Fail(renderer.status());
+      auto poses = bow::EvenTourPoses(*world, sim_frames);
+      if (!poses.ok()) return Fail(poses.status());
+      for (const bow::TourPose& p : *poses) {
+        auto f = bow::RenderFeatures(**renderer, **extractor, p.T_map_base, descriptors.size());
+        if (!f.ok()) return Fail(f.status());
+        total += f->descriptors.rows;
+        descriptors.push_back(f->descriptors);
+      }
     }
   } else {
     auto paths = ImageList(flags);

@@ -1,0 +1,182 @@
+#include "libs/slam_eval/vo_report.h"
+
+#include <algorithm>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "libs/vision/orb_extractor.h"
+#include "libs/vslam/tum_evaluation.h"
+
+namespace signmap::slam_eval {
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+vision::OrbExtractorOptions Extractor(const std::string& name) {
+  return name == "G-ORB" ? vision::GOrbExtractorOptions() : vision::IOrbExtractorOptions();
+}
+
+std::string Rule(bool rotation_aware) { return rotation_aware ? "rotation-aware" : "standard"; }
+
+std::string Metres(double v, int frames) {
+  return frames > 0 ? absl::StrFormat("%.3f", v) : std::string("–");
+}
+
+// Paper 002 Table 4 (TUM fr1_desk, fr1_desk2, fr1_xyz; five runs each, the
+// paper does not say which statistic): keyframes, map points, RMSE [m].
+constexpr const char* kPaperTable4 =
+    "| paper 002 Table 4 sequence | keyframes G-ORB / I-ORB | map points G-ORB / I-ORB | RMSE "
+    "[m] G-ORB / I-ORB |\n|---|---|---|---|\n"
+    "| fr1_desk (9.62 m) | 68 / 79 | 3157 / 4129 | 0.075 / 0.019 |\n"
+    "| fr1_desk2 (10.16 m) | 121 / 138 | 4236 / 5714 | 0.303 / 0.140 |\n"
+    "| fr1_xyz (7.11 m) | 31 / 33 | 1714 / 1827 | 0.168 / 0.032 |\n";
+
+std::string SimTable(const std::vector<VoRun>& runs) {
+  std::string md =
+      "| drive | extractor | keyframe rule | frames | OK / lost / not init. | keyframes in map "
+      "(inserted, by rotation) | map points (on a surface) | ATE SE(3) [m] | ATE Sim(3) [m] | "
+      "odometry ATE SE(3) [m] | Track median [ms] |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const VoRun& v : runs) {
+    const vslam::SlamEvalResult& r = v.result;
+    md += absl::StrFormat(
+        "| %s %.0f m | %s | %s | %d | %d / %d / %d | %d (%d, %d) | %d (%.0f %%) | %s | %s | %s | "
+        "%.1f |\n",
+        v.source, r.distance_m, v.extractor, Rule(v.rotation_aware), r.frames, r.ok_frames,
+        r.lost_frames, r.not_initialized_frames, r.keyframes, r.keyframes_inserted,
+        r.rotation_keyframes, r.map_points, 100 * r.map_points_on_surface,
+        Metres(r.ate_rmse_m, r.ok_frames >= 3 ? r.ok_frames : 0) +
+            (r.ate_alignment == "SE(3)" ? "" : " (unaligned)"),
+        Metres(r.sim3_ate_rmse_m, r.sim3_ate_frames) +
+            (r.sim3_alignment == "Sim(3)" ? "" : " (origin + scale)"),
+        Metres(r.odometry_ate_rmse_m, r.ok_frames >= 3 ? r.ok_frames : 0), Median(r.track_ms));
+  }
+  return md;
+}
+
+std::string TumTable(const std::vector<VoRun>& runs) {
+  std::string md =
+      "| start frame | extractor | keyframe rule | frames | first OK frame | OK | LOST | not "
+      "init. | resets | keyframes inserted (by rotation) | map points | Sim(3) ATE [m] (frames) "
+      "| motionless estimate's Sim(3) ATE [m] | Track median [ms] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const VoRun& v : runs) {
+    const vslam::SlamEvalResult& r = v.result;
+    md += absl::StrFormat(
+        "| %d | %s | %s | %d | %s | %d | %d | %d | %d | %d (%d) | %d | %s (%d) | %s | %.1f |\n",
+        v.start_frame, v.extractor, Rule(v.rotation_aware), r.frames,
+        r.first_ok_frame >= 0 ? absl::StrCat(r.first_ok_frame) : std::string("never"),
+        r.ok_frames, r.lost_frames, r.not_initialized_frames, r.resets, r.keyframes_inserted,
+        r.rotation_keyframes, r.map_points, Metres(r.sim3_ate_rmse_m, r.sim3_ate_frames),
+        r.sim3_ate_frames, Metres(r.sim3_static_rmse_m, r.sim3_ate_frames), Median(r.track_ms));
+  }
+  return md;
+}
+
+// ORB-SLAM's standard rule inserts at the latest after `fps` frames: 30 at
+// TUM's 30 Hz (the simulator's 10 Hz keeps the default 10).
+constexpr int kTumMaxFrames = 30;
+// --quick: the first 5 s of the TUM sequence.
+constexpr int kTumQuickFrames = 150;
+
+}  // namespace
+
+absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
+  VoReport report;
+  auto log = [&](const std::string& s) {
+    if (o.log) *o.log << s << "\n" << std::flush;
+  };
+  const std::vector<std::string> extractors =
+      o.quick ? std::vector<std::string>{"I-ORB"} : std::vector<std::string>{"G-ORB", "I-ORB"};
+  const std::vector<std::string> worlds =
+      o.quick ? std::vector<std::string>{"hotel5"}
+              : std::vector<std::string>{"hotel5", "office", "loop"};
+  for (const std::string& world : worlds) {
+    for (const std::string& ex : extractors) {
+      for (bool rot : {false, true}) {
+        vslam::SimEvalOptions s;
+        s.drive.world = world;
+        s.max_distance_m = o.quick ? 10.0 : 40.0;
+        s.vo.orb = Extractor(ex);
+        s.vo.keyframes.rotation_aware = rot;
+        absl::StatusOr<vslam::SlamEvalResult> r = vslam::EvaluateOnSimulator(s);
+        if (!r.ok()) return r.status();
+        log(vslam::FormatSlamEval(absl::StrCat("vo: ", world, " ", ex, " ", Rule(rot)), *r));
+        report.sim.push_back({world, ex, rot, 0, *std::move(r)});
+      }
+    }
+  }
+  if (o.tum_folder.empty()) {
+    report.skipped.push_back("vo on TUM fr1_rpy: the sequence folder is absent");
+  } else {
+    const std::vector<int> starts = o.quick ? std::vector<int>{0} : std::vector<int>{0, 150, 300};
+    for (int start : starts) {
+      // Quick: G-ORB, since I-ORB's clamped threshold (t = 60 on these
+      // high-variance frames) leaves too few features to track much.
+      for (const std::string& ex : o.quick ? std::vector<std::string>{"G-ORB"} : extractors) {
+        for (bool rot : {false, true}) {
+          vslam::TumEvalOptions t;
+          t.folder = o.tum_folder;
+          t.start_frame = start;
+          t.max_frames = o.quick ? kTumQuickFrames : 0;
+          t.vo.orb = Extractor(ex);
+          t.vo.keyframes.rotation_aware = rot;
+          t.vo.keyframes.max_frames = kTumMaxFrames;
+          absl::StatusOr<vslam::SlamEvalResult> r = vslam::EvaluateOnTum(t);
+          if (!r.ok()) return r.status();
+          log(absl::StrCat(vslam::FormatSlamEval(absl::StrCat("vo: tum_fr1_rpy from ", start, " ",
+                                                              ex, " ", Rule(rot)),
+                                                 *r),
+                           "; first OK frame ", r->first_ok_frame));
+          report.tum.push_back({"tum_fr1_rpy", ex, rot, start, *std::move(r)});
+        }
+      }
+    }
+  }
+
+  const vslam::VisualOdometryOptions defaults;
+  std::string& md = report.markdown;
+  md += absl::StrFormat(
+      "The monocular front end of libs/vslam (E/H initialization, PnP + RANSAC tracking on the "
+      "local map, motion-only LM, local BA) with G-ORB or I-ORB features (libs/vision) and the "
+      "standard ORB-SLAM keyframe rule, alone or with paper 002's rotation-aware insertion (μ = "
+      "%.0f°, within %d frames, > %d tracked points). Paper 002 reports Table 4 on other TUM "
+      "sequences (below for reference); its keyframe and map-point counts depend on sequence "
+      "length and are not comparable with ours.\n\n%s\n",
+      defaults.keyframes.rotation_threshold_deg, defaults.keyframes.rotation_window_frames,
+      defaults.keyframes.rotation_min_tracked, kPaperTable4);
+  md += absl::StrFormat(
+      "### Simulator drives (wheel odometry as prior and scale)\n\nThe first %.0f m of each "
+      "tour, easy difficulty, 10 Hz, 640×480, seed 1. ATE over the frames tracked OK against "
+      "the simulator's camera truth (optical frame); SE(3) keeps the odometry's metric scale, "
+      "Sim(3) also fits a scale (as for monocular SLAM); the odometry-only camera trajectory on "
+      "the same frames is the baseline. Collinear positions (a straight corridor) make "
+      "Umeyama degenerate: “unaligned” compares in `map` directly (`map` is the odometry "
+      "frame), “origin + scale” takes both trajectories relative to their first pose and fits "
+      "the scale only. Lost = LOST or re-initializing after a reset.\n\n",
+      o.quick ? 10.0 : 40.0);
+  md += SimTable(report.sim) + "\n";
+  md += "### TUM fr1_rpy (visual only: no odometry)\n\n";
+  if (report.tum.empty()) {
+    md += "Skipped: the sequence folder is absent.\n\n";
+  } else {
+    md += absl::StrFormat(
+        "RGB frames (30 Hz) → grey, freiburg1 calibration with its distortion, no odometry: "
+        "constant-velocity motion prior, initialization by parallax from %d frames after the "
+        "reference on, initial median depth = 1 (scale arbitrary), standard keyframe rule "
+        "at most %d frames apart (ORB-SLAM: the frame rate). %s Sim(3) ATE against "
+        "groundtruth.txt (evo association, 0.02 s) over the OK frames of the map with most OK "
+        "frames (a reset starts a new map with a new scale). The camera centre of fr1_rpy moves "
+        "little, so the ATE of a motionless estimate over the same frames is given as the "
+        "floor an estimate must beat. Paper 002 gives no figures for fr1_rpy.\n\n",
+        defaults.visual_only.init_min_frames, kTumMaxFrames,
+        o.quick ? "First 150 frames (5 s) only (--quick)." : "Whole sequence from each start.");
+    md += TumTable(report.tum) + "\n";
+  }
+  return report;
+}
+
+}  // namespace signmap::slam_eval
