@@ -60,6 +60,7 @@ signmap_proto_library(NAME map PROTOS signmap/v1/map_service.proto signmap/v1/ge
 # signmap.v1.OcrService and the shared Image message (services/ocr).
 signmap_proto_library(NAME ocr PROTOS signmap/v1/ocr_service.proto signmap/v1/image.proto)
 
-# signmap.v1.SlamService and the shared robot sensor messages (services/slam).
+# signmap.v1.SlamService and the shared robot sensor messages (services/slam;
+# CameraFrame carries the shared Image of proto_ocr).
 signmap_proto_library(NAME slam PROTOS signmap/v1/slam_service.proto signmap/v1/sensors.proto
-  DEPS signmap::proto_map)
+  DEPS signmap::proto_map signmap::proto_ocr)

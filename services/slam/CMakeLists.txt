@@ -1,13 +1,15 @@
 # slam-service: gRPC adapter (signmap::slam_service_lib) over signmap::laser
-# sessions, its map-service client, and the signmap-slam-service executable
-# (issue 5, laser part).
+# and signmap::vslam sessions, its map-service client, and the
+# signmap-slam-service executable (issue 5).
 signmap_cc_library(
   NAME slam_service_lib
-  SRCS slam_session.cc slam_service.cc map_client.cc conversions.cc
-  HDRS slam_session.h slam_service.h map_client.h conversions.h
-  DEPS signmap::laser signmap::proto_slam signmap::proto_map signmap::server_runtime
-       gRPC::grpc++ absl::status absl::statusor absl::strings absl::str_format
-       absl::synchronization absl::time
+  SRCS slam_session.cc slam_session_camera.cc camera_stream.cc camera_image.cc slam_service.cc
+       map_client.cc conversions.cc
+  HDRS slam_session.h camera_stream.h camera_image.h slam_service.h map_client.h conversions.h
+  DEPS signmap::laser signmap::vslam signmap::bow signmap::proto_slam signmap::proto_map
+       signmap::proto_ocr signmap::server_runtime gRPC::grpc++ opencv_imgcodecs opencv_imgproc
+       absl::status absl::statusor absl::strings absl::str_format absl::synchronization
+       absl::time
 )
 
 signmap_cc_binary(
@@ -43,12 +45,23 @@ signmap_cc_test(
   LABELS integration
 )
 
+# Camera + laser + odometry streams from the simulator (libs/vslam SimDrive)
+# scored against the truth, place recognition, the visual map stored in
+# map-service, and bad camera input.
+signmap_cc_test(
+  NAME slam_service_camera_test
+  SRCS slam_service_camera_test.cc
+  DEPS signmap::slam_service_lib signmap::map_service_lib signmap::server_runtime_testing
+       signmap::laser_test_util signmap::vslam_sim opencv_imgcodecs opencv_imgproc
+  LABELS integration
+)
+
 # Starts the built map-service and slam-service binaries and runs the
 # docs/slam-service.md calls with `buf curl` through reflection.
 signmap_cc_test(
   NAME slam_service_binary_test
   SRCS slam_service_binary_test.cc
-  DEPS signmap::server_runtime_testing signmap::sim_core
+  DEPS signmap::server_runtime_testing signmap::sim_core opencv_imgcodecs absl::strings
   LABELS integration
 )
 target_compile_definitions(slam_service_binary_test PRIVATE

@@ -1,5 +1,6 @@
 #include "services/slam/conversions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -115,7 +116,139 @@ v1::PlaceType PlaceToProto(laser::PlaceClass c) {
   return v1::PLACE_TYPE_UNSPECIFIED;
 }
 
+v1::TrackingState CameraStateToProto(CameraState s) {
+  switch (s) {
+    case CameraState::kInitializing:
+      return v1::TRACKING_STATE_INITIALIZING;
+    case CameraState::kOk:
+      return v1::TRACKING_STATE_OK;
+    case CameraState::kLost:
+      return v1::TRACKING_STATE_LOST;
+  }
+  return v1::TRACKING_STATE_UNSPECIFIED;
+}
+
+v1::VisualKeyframeReason KeyframeReasonToProto(const VisualKeyframeCreated& k) {
+  if (k.initialization) return v1::VISUAL_KEYFRAME_REASON_INITIALIZATION;
+  switch (k.reason) {
+    case vslam::KeyframeReason::kMaxFrames:
+      return v1::VISUAL_KEYFRAME_REASON_MAX_FRAMES;
+    case vslam::KeyframeReason::kTrackedRatio:
+      return v1::VISUAL_KEYFRAME_REASON_TRACKED_RATIO;
+    case vslam::KeyframeReason::kRotation:
+      return v1::VISUAL_KEYFRAME_REASON_ROTATION;
+    case vslam::KeyframeReason::kNone:
+      break;
+  }
+  return v1::VISUAL_KEYFRAME_REASON_UNSPECIFIED;
+}
+
 }  // namespace
+
+absl::StatusOr<Eigen::Isometry3d> Pose3FromProto(const v1::Pose3& p, const std::string& field) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  const v1::Point3& t = p.position();
+  if (!std::isfinite(t.x_m()) || !std::isfinite(t.y_m()) || !std::isfinite(t.z_m())) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ".position: not finite"));
+  }
+  T.translation() << t.x_m(), t.y_m(), t.z_m();
+  if (p.has_orientation()) {
+    const v1::Quaternion& q = p.orientation();
+    Eigen::Quaterniond e(q.w(), q.x(), q.y(), q.z());
+    if (!e.coeffs().allFinite()) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".orientation: not finite"));
+    }
+    if (e.norm() < 1e-9) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ".orientation: all zeros (not a rotation)"));
+    }
+    T.linear() = e.normalized().toRotationMatrix();
+  }
+  return T;
+}
+
+void Pose3ToProto(const Eigen::Isometry3d& T, v1::Pose3* out) {
+  out->mutable_position()->set_x_m(T.translation().x());
+  out->mutable_position()->set_y_m(T.translation().y());
+  out->mutable_position()->set_z_m(T.translation().z());
+  Eigen::Quaterniond q(T.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1;  // one sign, w >= 0
+  out->mutable_orientation()->set_w(q.w());
+  out->mutable_orientation()->set_x(q.x());
+  out->mutable_orientation()->set_y(q.y());
+  out->mutable_orientation()->set_z(q.z());
+}
+
+absl::StatusOr<CameraGeometry> CameraFromProto(const v1::CameraDescription& d,
+                                               const std::string& field) {
+  CameraGeometry g;
+  constexpr uint32_t kMaxSide = 8192;  // keeps the int conversion exact
+  g.intrinsics.width_px = static_cast<int>(std::min(d.width_px(), kMaxSide + 1));
+  g.intrinsics.height_px = static_cast<int>(std::min(d.height_px(), kMaxSide + 1));
+  g.intrinsics.fx = d.fx_px();
+  g.intrinsics.fy = d.fy_px();
+  g.intrinsics.cx = d.cx_px();
+  g.intrinsics.cy = d.cy_px();
+  if (d.distortion_size() != 0 && d.distortion_size() != 5) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        field, ".distortion: ", d.distortion_size(), " values (empty or k1, k2, p1, p2, k3)"));
+  }
+  if (d.distortion_size() == 5) {
+    g.intrinsics.k1 = d.distortion(0);
+    g.intrinsics.k2 = d.distortion(1);
+    g.intrinsics.p1 = d.distortion(2);
+    g.intrinsics.p2 = d.distortion(3);
+    g.intrinsics.k3 = d.distortion(4);
+  }
+  if (!d.has_mount()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ".mount: required (T_base_camera of the optical frame)"));
+  }
+  absl::StatusOr<Eigen::Isometry3d> mount = Pose3FromProto(d.mount(), field + ".mount");
+  if (!mount.ok()) return mount.status();
+  g.T_base_camera = *mount;
+  if (absl::Status s = g.Validate(); !s.ok()) {
+    // Validate names "camera.<field>"; put the request's path in front.
+    std::string message(s.message());
+    if (message.rfind("camera.", 0) == 0) message = message.substr(7);
+    return absl::InvalidArgumentError(absl::StrCat(field, ".", message));
+  }
+  return g;
+}
+
+void CameraToProto(const CameraGeometry& g, v1::CameraDescription* out) {
+  const CameraIntrinsics& k = g.intrinsics;
+  out->set_width_px(static_cast<uint32_t>(k.width_px));
+  out->set_height_px(static_cast<uint32_t>(k.height_px));
+  out->set_fx_px(k.fx);
+  out->set_fy_px(k.fy);
+  out->set_cx_px(k.cx);
+  out->set_cy_px(k.cy);
+  if (k.HasDistortion()) {
+    for (double v : {k.k1, k.k2, k.p1, k.p2, k.k3}) out->add_distortion(v);
+  }
+  Pose3ToProto(g.T_base_camera, out->mutable_mount());
+}
+
+void CameraOutcomeToProto(const CameraOutcome& o, v1::CameraResult* out) {
+  *out->mutable_stamp() = StampToProto(o.stamp_ns);
+  out->mutable_tracking_status()->set_state(CameraStateToProto(o.state));
+  out->mutable_tracking_status()->set_reason(o.reason);
+  Pose3ToProto(o.T_map_camera, out->mutable_camera_pose());
+  Pose3ToProto(o.T_map_base, out->mutable_base_pose());
+  out->set_pose_from_odometry(o.pose_from_odometry);
+  for (const VisualKeyframeCreated& k : o.keyframes) {
+    v1::VisualKeyframeEvent* e = out->add_keyframe_events();
+    e->set_keyframe_id(k.keyframe_id);
+    e->set_reason(KeyframeReasonToProto(k));
+  }
+  out->set_feature_count(o.feature_count);
+  out->set_tracked_point_count(o.tracked_point_count);
+  out->set_map_point_count(o.map_point_count);
+  out->set_keyframe_count(o.keyframe_count);
+  out->set_relocalized_keyframe_id(o.relocalized_keyframe_id);
+}
 
 void ScanOutcomeToProto(const ScanOutcome& o, v1::ScanResult* out) {
   *out->mutable_stamp() = StampToProto(o.stamp_ns);
@@ -184,6 +317,18 @@ void SessionStateToProto(const SessionState& s, v1::Session* out) {
   out->set_stored_keyframe_count(s.stored_keyframe_count);
   out->set_grid_version(s.grid_version);
   out->set_streaming(s.streaming);
+  if (s.config.camera) {
+    CameraToProto(*s.config.camera, out->mutable_camera());
+    out->set_camera_frame_count(s.camera_frame_count);
+    out->set_camera_tracked_frame_count(s.camera_tracked_count);
+    out->mutable_camera_tracking_status()->set_state(CameraStateToProto(s.camera_state));
+    out->mutable_camera_tracking_status()->set_reason(s.camera_reason);
+    if (s.T_map_camera) Pose3ToProto(*s.T_map_camera, out->mutable_camera_pose());
+    out->set_visual_keyframe_count(s.visual_keyframe_count);
+    out->set_map_point_count(s.map_point_count);
+    out->set_stored_visual_keyframe_count(s.stored_visual_keyframe_count);
+    out->set_stored_map_point_count(s.stored_map_point_count);
+  }
 }
 
 void GridToProto(const datasets::OccupancyGrid& g, v1::OccupancyGrid* out) {

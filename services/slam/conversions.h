@@ -29,6 +29,18 @@ void LaserToProto(const LaserGeometry& g, v1::LaserDescription* out);
 absl::StatusOr<OdometryInput> OdometryFromProto(const v1::Odometry& o);
 absl::StatusOr<ScanInput> ScanFromProto(const v1::LaserScan& s);
 
+// Pose3 ↔ Eigen (an unset orientation is the identity; a zero or
+// non-finite quaternion is INVALID_ARGUMENT "<field>.orientation: …").
+absl::StatusOr<Eigen::Isometry3d> Pose3FromProto(const v1::Pose3& p, const std::string& field);
+void Pose3ToProto(const Eigen::Isometry3d& T, v1::Pose3* out);
+
+// CameraDescription → CameraGeometry, validated: INVALID_ARGUMENT
+// "<field>.fx_px: …" etc. (`field` e.g. "session.camera").
+absl::StatusOr<CameraGeometry> CameraFromProto(const v1::CameraDescription& d,
+                                               const std::string& field);
+void CameraToProto(const CameraGeometry& g, v1::CameraDescription* out);
+void CameraOutcomeToProto(const CameraOutcome& o, v1::CameraResult* out);
+
 void ScanOutcomeToProto(const ScanOutcome& o, v1::ScanResult* out);
 void DoorEventToProto(const DoorAreaEvent& d, v1::DoorAreaEvent* out);
 void SessionStateToProto(const SessionState& s, v1::Session* out);

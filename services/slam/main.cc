@@ -1,8 +1,9 @@
-// signmap-slam-service — serves signmap.v1.SlamService: per-robot laser SLAM
-// sessions (mapping and localization) that store and load their maps in
-// map-service.
+// signmap-slam-service — serves signmap.v1.SlamService: per-robot laser (and
+// optionally camera) SLAM sessions (mapping and localization) that store and
+// load their maps in map-service.
 //
 //   signmap-slam-service --listen_address 0.0.0.0:50054 --map_service_address map:50053
+//       --vocabulary_path libs/vslam/data/sim_orb_k8_l4.bowv   (one line)
 //
 // Every flag has an environment mirror (SIGNMAP_MAP_SERVICE_ADDRESS, …; see
 // --help). SIGTERM/SIGINT shut down gracefully (sessions live in memory: a
@@ -21,6 +22,7 @@
 #include "services/runtime/server_options.h"
 #include "services/runtime/service_host.h"
 #include "services/slam/map_client.h"
+#include "libs/vslam/keyframe_bow.h"
 #include "services/slam/slam_service.h"
 
 int main(int argc, char** argv) {
@@ -33,6 +35,7 @@ int main(int argc, char** argv) {
   std::string map_service_address = "127.0.0.1:50053";
   int64_t map_timeout_ms = 10'000;
   std::string port_file;
+  std::string vocabulary_path;
 
   rt::FlagSet flags("signmap-slam-service",
                     "Laser SLAM sessions per robot: poses, corridor features, door events, "
@@ -55,6 +58,12 @@ int main(int argc, char** argv) {
                   "LOCALIZATION: least scan-match score [0, 1] to accept a match.");
   flags.AddInt("lost_after_scans", &options.session.localizer.lost_after_scans,
                "LOCALIZATION: consecutive unmatched scans before LOST.");
+  flags.AddString("vocabulary_path", &vocabulary_path,
+                  "BoW vocabulary (.bowv, or DBoW3 .yml[.gz]) for camera sessions: BoW "
+                  "keyframes, relocalization, RecognizePlace. Empty = none (RecognizePlace is "
+                  "then FAILED_PRECONDITION).");
+  flags.AddBool("rotation_aware_keyframes", &options.session.visual.keyframes.rotation_aware,
+                "Camera: paper 002's rotation-aware keyframe insertion.");
   flags.AddString("port_file", &port_file, "If set, the bound gRPC port is written here.");
   const absl::Status parsed = flags.Parse(argc, argv);
   if (flags.help_requested()) {
@@ -75,6 +84,16 @@ int main(int argc, char** argv) {
     log.Error("invalid options",
               {{"error", "--map_service_address must be set and --map_service_timeout_ms > 0"}});
     return 1;
+  }
+  if (!vocabulary_path.empty()) {
+    absl::StatusOr<std::shared_ptr<const signmap::bow::Vocabulary>> vocabulary =
+        signmap::vslam::LoadVocabularyFile(vocabulary_path);
+    if (!vocabulary.ok()) {
+      log.Error("cannot load the vocabulary", {{"path", vocabulary_path},
+                                               {"error", std::string(vocabulary.status().message())}});
+      return 1;
+    }
+    options.session.visual.vocabulary = *std::move(vocabulary);
   }
   grpc::ChannelArguments channel_args;
   channel_args.SetMaxReceiveMessageSize(static_cast<int>(server.max_message_bytes));

@@ -1,6 +1,7 @@
 // MapClient — what the slam-service needs from map-service, over the
 // generated signmap.v1.MapService stub: make sure a map exists, load its
-// latest grid, store a grid version and keyframes. Every call has a
+// latest grid, store a grid version, laser and visual keyframes and map
+// points. Every call has a
 // deadline; errors keep map-service's status code and name the call
 // ("map-service GetOccupancyGrid(maps/x): …").
 //
@@ -8,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,8 +28,13 @@ class MapClient {
   MapClient(std::shared_ptr<v1::MapService::StubInterface> stub, absl::Duration timeout)
       : stub_(std::move(stub)), timeout_(timeout) {}
 
-  // Creates map `map_id` when missing; returns its keyframe count.
-  absl::StatusOr<int64_t> EnsureMap(const std::string& map_id);
+  struct MapCounts {
+    int64_t keyframes = 0;
+    int64_t map_points = 0;
+  };
+  // Creates map `map_id` when missing; returns its keyframe and map-point
+  // counts (new ids continue after them).
+  absl::StatusOr<MapCounts> EnsureMap(const std::string& map_id);
 
   struct LoadedGrid {
     datasets::OccupancyGrid grid;
@@ -45,6 +52,18 @@ class MapClient {
   // (z = 0). Returns after the first failing batch with its status.
   absl::Status PutKeyframes(const std::string& map_id, const std::string& request_id_prefix,
                             const std::vector<TrajectoryEntry>& keyframes);
+
+  // Visual keyframes (pose T_map_camera, BoW vector) with BatchCreateKeyframes
+  // and map points with BatchCreateMapPoints, in batches of at most
+  // `batch_size`, request ids "<prefix>-vkf-<first>-<last>" and
+  // "<prefix>-mp-<first>-<last>". `on_stored` is called after every
+  // successful batch with its keyframe ids and point ids (so a retry can
+  // skip them). Returns after the first failing batch with its status.
+  absl::Status PutVisualMap(
+      const std::string& map_id, const std::string& request_id_prefix,
+      const VisualMapExport& visual_map, size_t batch_size,
+      const std::function<void(const std::vector<int64_t>&, const std::vector<int64_t>&)>&
+          on_stored);
 
  private:
   void SetDeadline(grpc::ClientContext* context) const;

@@ -7,6 +7,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "services/slam/camera_image.h"
 #include "services/slam/conversions.h"
 
 namespace signmap::slam_service {
@@ -90,6 +91,11 @@ absl::StatusOr<SessionConfig> ConfigFromRequest(const v1::CreateSessionRequest& 
     }
     c.initial_T_map_base = PoseFromProto(s.initial_pose());
   }
+  if (s.has_camera()) {
+    absl::StatusOr<CameraGeometry> camera = CameraFromProto(s.camera(), "session.camera");
+    if (!camera.ok()) return camera.status();
+    c.camera = *camera;
+  }
   c.create_time_ns = absl::ToUnixNanos(absl::Now());
   return c;
 }
@@ -105,9 +111,42 @@ absl::StatusOr<int64_t> ParsePageToken(const std::string& token) {
 
 }  // namespace
 
+namespace {
+
+// The planar part of a 3D base pose: x, y and the heading of its x axis.
+Pose2D PlanarPose(const Eigen::Isometry3d& T) {
+  const Eigen::Vector3d x = T.linear().col(0);
+  return {T.translation().x(), T.translation().y(), std::atan2(x.y(), x.x())};
+}
+
+absl::StatusOr<CameraOutcome> HandleCameraFrame(SlamSession* session, const v1::CameraFrame& frame) {
+  if (!session->has_camera()) {
+    session->CountRejected();
+    return absl::InvalidArgumentError(
+        "camera_frame: the session has no camera (set session.camera in CreateSession)");
+  }
+  absl::StatusOr<int64_t> stamp =
+      StampFromProto(frame.stamp(), frame.has_stamp(), "camera_frame.stamp");
+  absl::StatusOr<cv::Mat> grey = absl::InvalidArgumentError("camera_frame.image: required");
+  if (stamp.ok() && frame.has_image()) {
+    const CameraIntrinsics& k = session->config().camera->intrinsics;
+    grey = DecodeCameraImage(frame.image(), k.width_px, k.height_px, "camera_frame.image");
+  }
+  if (!stamp.ok() || !grey.ok()) {
+    session->CountRejected();
+    return stamp.ok() ? grey.status() : stamp.status();
+  }
+  return session->AddCameraFrame(*stamp, *grey);
+}
+
+}  // namespace
+
 absl::Status SlamServiceOptions::Validate() const {
   if (absl::Status s = session.Validate(); !s.ok()) return s;
   if (max_sessions < 1) return absl::InvalidArgumentError("max_sessions: must be >= 1");
+  if (visual_batch_size < 1 || visual_batch_size > 10000) {
+    return absl::InvalidArgumentError("visual_batch_size: must be in [1, 10000]");
+  }
   if (persist_every_scans < 0) {
     return absl::InvalidArgumentError("persist_every_scans: must be >= 0");
   }
@@ -152,10 +191,12 @@ grpc::Status SlamServiceImpl::CreateSession(grpc::ServerContext*,
   // map-service calls outside the registry lock.
   absl::StatusOr<std::unique_ptr<SlamSession>> session;
   if (config->mode == SessionMode::kMapping) {
-    absl::StatusOr<int64_t> keyframes = map_client_->EnsureMap(config->map_id);
-    // Keyframe ids continue after the map's existing keyframes.
-    session = keyframes.ok() ? SlamSession::CreateMapping(*config, options_.session, *keyframes + 1)
-                             : absl::StatusOr<std::unique_ptr<SlamSession>>(keyframes.status());
+    absl::StatusOr<MapClient::MapCounts> counts = map_client_->EnsureMap(config->map_id);
+    // Keyframe and map point ids continue after the map's existing ones.
+    session = counts.ok() ? SlamSession::CreateMapping(*config, options_.session,
+                                                       counts->keyframes + 1,
+                                                       counts->map_points + 1)
+                          : absl::StatusOr<std::unique_ptr<SlamSession>>(counts.status());
   } else {
     absl::StatusOr<MapClient::LoadedGrid> grid = map_client_->LoadGrid(config->map_id);
     session = grid.ok() ? SlamSession::CreateLocalization(*config, options_.session, grid->grid,
@@ -213,11 +254,29 @@ grpc::Status SlamServiceImpl::ListSessions(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
-absl::Status SlamServiceImpl::Persist(SlamSession* session) {
+absl::Status SlamServiceImpl::Persist(SlamSession* session, bool include_visual) {
   absl::MutexLock lock(&persist_mu_);
+  const SessionConfig& c = session->config();
+  if (include_visual && session->has_camera()) {
+    const VisualMapExport visual = session->PendingVisualMap();
+    if (absl::Status s = map_client_->PutVisualMap(
+            c.map_id, "slam-" + c.session_id, visual,
+            static_cast<size_t>(options_.visual_batch_size),
+            [session](const std::vector<int64_t>& keyframes, const std::vector<int64_t>& points) {
+              session->MarkVisualStored(keyframes, points);
+            });
+        !s.ok()) {
+      return s;
+    }
+    if (!visual.keyframes.empty() || !visual.points.empty()) {
+      logger_->Info("visual map stored", {{"session", c.session_id},
+                                          {"map", c.map_id},
+                                          {"keyframes", absl::StrCat(visual.keyframes.size())},
+                                          {"map_points", absl::StrCat(visual.points.size())}});
+    }
+  }
   const PendingResults pending = session->Pending();
   if (pending.grid.cells.empty() && pending.keyframes.empty()) return absl::OkStatus();
-  const SessionConfig& c = session->config();
   if (!pending.keyframes.empty()) {
     if (absl::Status s =
             map_client_->PutKeyframes(c.map_id, "slam-" + c.session_id, pending.keyframes);
@@ -245,7 +304,7 @@ grpc::Status SlamServiceImpl::DeleteSession(grpc::ServerContext*,
   absl::StatusOr<std::shared_ptr<SlamSession>> session = Find(request->name(), "name");
   if (!session.ok()) return ToGrpc(session.status());
   if ((*session)->config().mode == SessionMode::kMapping && !request->discard_results()) {
-    if (absl::Status s = Persist(session->get()); !s.ok()) {
+    if (absl::Status s = Persist(session->get(), /*include_visual=*/true); !s.ok()) {
       return ToGrpc(absl::Status(s.code(), absl::StrCat("storing the session's results failed "
                                                         "(the session is kept; retry or set "
                                                         "discard_results): ",
@@ -325,6 +384,13 @@ grpc::Status SlamServiceImpl::Track(
       } else {
         reject(outcome.status());
       }
+    } else if (request.has_camera_frame()) {
+      absl::StatusOr<CameraOutcome> outcome = HandleCameraFrame(session.get(), request.camera_frame());
+      if (outcome.ok()) {
+        CameraOutcomeToProto(*outcome, response.mutable_camera_result());
+      } else {
+        reject(outcome.status());
+      }
     } else {
       continue;  // nothing to answer
     }
@@ -334,7 +400,7 @@ grpc::Status SlamServiceImpl::Track(
     if (response.has_scan_result() && session->config().mode == SessionMode::kMapping &&
         options_.persist_every_scans > 0 &&
         session->ScansSinceStored() >= options_.persist_every_scans) {
-      if (absl::Status s = Persist(session.get()); !s.ok()) {
+      if (absl::Status s = Persist(session.get(), /*include_visual=*/false); !s.ok()) {
         logger_->Warn("periodic store failed; retrying at the next period",
                       {{"session", session->config().session_id}, {"error", s.ToString()}});
       }
@@ -365,6 +431,27 @@ grpc::Status SlamServiceImpl::GetTrajectory(grpc::ServerContext*,
   absl::StatusOr<int64_t> start = ParsePageToken(request->page_token());
   if (!start.ok()) return ToGrpc(start.status());
   int64_t next = -1;
+  if (request->source() == v1::TRAJECTORY_SOURCE_CAMERA) {
+    if (!(*session)->has_camera()) {
+      return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                          "source: CAMERA but the session has no camera");
+    }
+    for (const CameraTrajectoryEntry& e :
+         (*session)->CameraTrajectory(*start, size, request->keyframes_only(), &next)) {
+      v1::TrajectoryPose* p = response->add_poses();
+      *p->mutable_stamp() = StampToProto(e.stamp_ns);
+      PoseToProto(PlanarPose(e.T_map_base), p->mutable_pose());
+      p->set_matched(e.ok);
+      p->set_keyframe(e.keyframe);
+      Pose3ToProto(e.T_map_camera, p->mutable_camera_pose());
+    }
+    if (next >= 0) response->set_next_page_token(absl::StrCat(next));
+    return grpc::Status::OK;
+  }
+  if (request->source() != v1::TRAJECTORY_SOURCE_UNSPECIFIED &&
+      request->source() != v1::TRAJECTORY_SOURCE_LASER) {
+    return Invalid(absl::StrCat("source: unknown value ", static_cast<int>(request->source())));
+  }
   for (const TrajectoryEntry& e :
        (*session)->Trajectory(*start, size, request->keyframes_only(), &next)) {
     v1::TrajectoryPose* p = response->add_poses();
@@ -389,6 +476,40 @@ grpc::Status SlamServiceImpl::GetOccupancyGrid(
   response->set_occupied_threshold(0.65);
   response->set_free_threshold(0.25);
   if (request->include_pgm()) response->set_pgm(GridToPgm(grid));
+  return grpc::Status::OK;
+}
+
+grpc::Status SlamServiceImpl::RecognizePlace(grpc::ServerContext*,
+                                             const v1::RecognizePlaceRequest* request,
+                                             v1::RecognizePlaceResponse* response) {
+  absl::StatusOr<std::shared_ptr<SlamSession>> session = Find(request->name(), "name");
+  if (!session.ok()) return ToGrpc(session.status());
+  if (!(*session)->has_camera()) {
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                        absl::StrCat("name: ", request->name(), " has no camera"));
+  }
+  if (request->max_results() < 0) return Invalid("max_results: must be >= 0");
+  if (!(request->min_score() >= 0 && request->min_score() <= 1)) {
+    return Invalid("min_score: must be in [0, 1]");
+  }
+  if (!request->has_image()) return Invalid("image: required");
+  const CameraIntrinsics& k = (*session)->config().camera->intrinsics;
+  absl::StatusOr<cv::Mat> grey = DecodeCameraImage(request->image(), k.width_px, k.height_px, "image");
+  if (!grey.ok()) return ToGrpc(grey.status());
+  const int max_results = request->max_results() == 0 ? 5 : std::min(request->max_results(), 100);
+  absl::StatusOr<PlaceQueryResult> result =
+      (*session)->RecognizePlace(*grey, max_results, request->min_score());
+  if (!result.ok()) return ToGrpc(result.status());
+  for (const PlaceCandidate& c : result->candidates) {
+    v1::PlaceCandidate* p = response->add_candidates();
+    p->set_keyframe_id(c.keyframe_id);
+    p->set_score(c.score);
+    Pose3ToProto(c.T_map_camera, p->mutable_camera_pose());
+    Pose3ToProto(c.T_map_base, p->mutable_base_pose());
+    *p->mutable_stamp() = StampToProto(c.stamp_ns);
+  }
+  response->set_feature_count(result->feature_count);
+  response->set_keyframe_count(result->database_size);
   return grpc::Status::OK;
 }
 

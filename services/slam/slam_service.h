@@ -6,10 +6,12 @@
 // convert → map the status. Track is a stream handler (TrackStream in the
 // .cc) bound to one session for its lifetime.
 //
-// Persistence of a MAPPING session (grid + keyframes) happens on
+// Persistence of a MAPPING session (grid + laser keyframes) happens on
 // DeleteSession and, from the Track stream's thread, every
 // options.persist_every_scans accepted scans; a failing periodic store is
-// logged and retried at the next period (the stream goes on).
+// logged and retried at the next period (the stream goes on). The visual
+// map (keyframes + map points) is stored on DeleteSession only: bundle
+// adjustment keeps moving it while the session runs.
 //
 // Thread safety: gRPC calls the methods concurrently. The registry has its
 // own mutex (held only for lookups and inserts); each session locks itself,
@@ -37,6 +39,8 @@ struct SlamServiceOptions {
   // MAPPING: store grid + new keyframes every this many accepted scans
   // (10 Hz → every ~50 s); 0 = only on DeleteSession.
   int persist_every_scans = 500;
+  // Visual keyframes / map points per map-service batch (at most 10,000).
+  int visual_batch_size = 5000;
   absl::Status Validate() const;
 };
 
@@ -63,14 +67,17 @@ class SlamServiceImpl final : public v1::SlamService::Service {
   grpc::Status GetOccupancyGrid(grpc::ServerContext* context,
                                 const v1::SlamServiceGetOccupancyGridRequest* request,
                                 v1::SlamServiceGetOccupancyGridResponse* response) override;
+  grpc::Status RecognizePlace(grpc::ServerContext* context,
+                              const v1::RecognizePlaceRequest* request,
+                              v1::RecognizePlaceResponse* response) override;
 
  private:
   // The session named "sessions/{id}" in `name`; NOT_FOUND / INVALID_ARGUMENT.
   absl::StatusOr<std::shared_ptr<SlamSession>> Find(const std::string& name,
                                                     const std::string& field) const;
   // Stores the pending results of a MAPPING session (serialised per session
-  // by persist_mu_).
-  absl::Status Persist(SlamSession* session);
+  // by persist_mu_); with `include_visual` also the visual map.
+  absl::Status Persist(SlamSession* session, bool include_visual);
 
   MapClient* const map_client_;
   runtime::JsonLogger* const logger_;

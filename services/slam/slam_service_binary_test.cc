@@ -3,7 +3,9 @@
 // the docs/slam-service.md calls with `buf curl` through server reflection:
 // CreateSession, a Track stream from a file (a simulator scan of hotel5 plus
 // a bad one), GetOccupancyGrid, DeleteSession storing the grid in
-// map-service. Both exit 0 on SIGTERM.
+// map-service; then a session with a camera: CreateSession with a
+// CameraDescription, Track with PNG camera frames (one of the wrong size),
+// the camera trajectory and RecognizePlace. Both exit 0 on SIGTERM.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +17,10 @@
 #include <thread>
 #include <vector>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -81,7 +87,8 @@ TEST(SlamServiceBinaryTest, DocumentedBufCurlCallsWork) {
   ASSERT_GT(map.port(), 0);
   Process slam({SIGNMAP_SLAM_SERVICE_BINARY, "--listen_address=127.0.0.1:0",
                 "--port_file=" + dir + "/slam.port",
-                absl::StrCat("--map_service_address=127.0.0.1:", map.port())},
+                absl::StrCat("--map_service_address=127.0.0.1:", map.port()),
+                "--vocabulary_path=" SIGNMAP_SOURCE_DIR "/libs/vslam/data/sim_orb_k8_l4.bowv"},
                dir + "/slam.port");
   ASSERT_GT(slam.port(), 0);
   const std::string curl =
@@ -133,6 +140,61 @@ TEST(SlamServiceBinaryTest, DocumentedBufCurlCallsWork) {
       absl::StrCat("http://127.0.0.1:", map.port(), "/signmap.v1.MapService/GetOccupancyGrid"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("\"version\": \"1\""));
+  // A session with a camera (docs/slam-service.md), PNG frames in the stream.
+  ASSERT_TRUE(WriteFile(
+      dir + "/create_camera.json",
+      absl::StrCat("{\"sessionId\": \"hotel-cam-1\", \"session\": {\"robotId\": \"robot-9\", "
+                   "\"mode\": \"SESSION_MODE_MAPPING\", \"map\": \"maps/hotel5\", \"laser\": ",
+                   laser,
+                   ", \"camera\": {\"widthPx\": 640, \"heightPx\": 480, \"fxPx\": 525, "
+                   "\"fyPx\": 525, \"cxPx\": 319.5, \"cyPx\": 239.5, \"mount\": {\"position\": "
+                   "{\"xM\": 0.1, \"zM\": 1.2}, \"orientation\": {\"w\": 0.5, \"x\": -0.5, "
+                   "\"y\": 0.5, \"z\": -0.5}}}}}")));
+  r = RunCommand(curl + "-d @" + dir + "/create_camera.json " + slam_url + "CreateSession");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("\"fxPx\": 525"));
+  cv::Mat texture(480, 640, CV_8UC1), small(240, 320, CV_8UC1);
+  cv::randu(texture, 0, 255);
+  cv::randu(small, 0, 255);
+  std::vector<uchar> png, small_png;
+  cv::imencode(".png", texture, png);
+  cv::imencode(".png", small, small_png);
+  const std::string png64 = absl::Base64Escape(std::string(png.begin(), png.end()));
+  const std::string small64 =
+      absl::Base64Escape(std::string(small_png.begin(), small_png.end()));
+  ASSERT_TRUE(WriteFile(
+      dir + "/track_camera.json",
+      absl::StrCat("{\"session\": \"sessions/hotel-cam-1\", \"odometry\": {\"stamp\": "
+                   "\"2026-01-01T00:00:00Z\", \"pose\": {\"xM\": 0.75}}}\n",
+                   "{\"cameraFrame\": {\"stamp\": \"2026-01-01T00:00:00Z\", \"image\": "
+                   "{\"content\": \"",
+                   png64, "\"}}}\n",
+                   "{\"cameraFrame\": {\"stamp\": \"2026-01-01T00:00:00.100Z\", \"image\": "
+                   "{\"content\": \"",
+                   small64, "\"}}}\n")));
+  r = RunCommand(curl + "-d @" + dir + "/track_camera.json " + slam_url + "Track");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("\"cameraResult\""));
+  EXPECT_THAT(r.output, HasSubstr("TRACKING_STATE_INITIALIZING"));
+  EXPECT_THAT(r.output, HasSubstr("camera_frame.image: 320 x 240 px, the session's camera is "
+                                  "640 x 480 px"));
+  r = RunCommand(curl +
+                 "-d '{\"name\": \"sessions/hotel-cam-1\", \"source\": "
+                 "\"TRAJECTORY_SOURCE_CAMERA\"}' " +
+                 slam_url + "GetTrajectory");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("\"cameraPose\""));
+  ASSERT_TRUE(WriteFile(dir + "/place.json",
+                        absl::StrCat("{\"name\": \"sessions/hotel-cam-1\", \"maxResults\": 3, "
+                                     "\"image\": {\"content\": \"",
+                                     png64, "\"}}")));
+  r = RunCommand(curl + "-d @" + dir + "/place.json " + slam_url + "RecognizePlace");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("\"featureCount\""));
+  r = RunCommand(curl + "-d '{\"name\": \"sessions/hotel-cam-1\"}' " + slam_url +
+                 "DeleteSession");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
   // Bad input: a clear INVALID_ARGUMENT naming the field.
   r = RunCommand(curl +
                  "-d '{\"sessionId\": \"x\", \"session\": {\"robotId\": \"r\", \"mode\": "

@@ -51,6 +51,7 @@ class SlamServiceTest : public ::testing::Test {
         absl::Seconds(10));
     SlamServiceOptions slam_options;
     slam_options.persist_every_scans = 400;
+    slam_options.session.visual.vocabulary = vocabulary_;
     service_ = std::make_unique<SlamServiceImpl>(map_client_.get(), &log_, slam_options);
     host_ = std::make_unique<runtime::ServiceHost>(options, &log_);
     host_->AddService(service_.get(), v1::SlamService::service_full_name());
@@ -174,6 +175,41 @@ class SlamServiceTest : public ::testing::Test {
     return response;
   }
 
+  // The whole camera trajectory of session `name` (one page).
+  v1::GetTrajectoryResponse CameraTrajectory(const std::string& name) {
+    v1::GetTrajectoryRequest request;
+    request.set_name(name);
+    request.set_page_size(10000);
+    request.set_source(v1::TRAJECTORY_SOURCE_CAMERA);
+    v1::GetTrajectoryResponse response;
+    grpc::ClientContext context;
+    context.set_deadline(Deadline());
+    const grpc::Status s = stub_->GetTrajectory(&context, request, &response);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    return response;
+  }
+
+  // Every map point of `map` ("maps/x") from map-service, all pages.
+  std::vector<v1::MapPoint> ListAllMapPoints(const std::string& map) {
+    std::vector<v1::MapPoint> out;
+    std::string token;
+    do {
+      v1::ListMapPointsRequest request;
+      request.set_parent(map);
+      request.set_page_size(1000);
+      request.set_page_token(token);
+      v1::ListMapPointsResponse response;
+      grpc::ClientContext context;
+      context.set_deadline(Deadline());
+      const grpc::Status s = map_stub_->ListMapPoints(&context, request, &response);
+      EXPECT_TRUE(s.ok()) << s.error_message();
+      if (!s.ok()) break;
+      out.insert(out.end(), response.map_points().begin(), response.map_points().end());
+      token = response.next_page_token();
+    } while (!token.empty());
+    return out;
+  }
+
   v1::Session GetSession(const std::string& name) {
     v1::GetSessionRequest request;
     request.set_name(name);
@@ -184,6 +220,9 @@ class SlamServiceTest : public ::testing::Test {
     return response.session();
   }
 
+  // Set before SetUp (e.g. in a derived fixture's constructor) to give the
+  // service a BoW vocabulary.
+  std::shared_ptr<const bow::Vocabulary> vocabulary_;
   runtime::JsonLogger log_;
   std::string dir_;
   std::unique_ptr<semantic_map::MapStore> store_;

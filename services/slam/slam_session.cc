@@ -95,12 +95,18 @@ absl::Status SessionOptions::Validate() const {
 }
 
 absl::StatusOr<std::unique_ptr<SlamSession>> SlamSession::CreateMapping(
-    const SessionConfig& config, const SessionOptions& options, int64_t first_keyframe_id) {
+    const SessionConfig& config, const SessionOptions& options, int64_t first_keyframe_id,
+    int64_t first_map_point_id) {
   if (first_keyframe_id < 1) {
     return absl::InvalidArgumentError("first_keyframe_id: must be > 0");
   }
+  if (first_map_point_id < 1) {
+    return absl::InvalidArgumentError("first_map_point_id: must be > 0");
+  }
   std::unique_ptr<SlamSession> s(new SlamSession(config, options));
-  if (absl::Status st = s->Init(first_keyframe_id, nullptr, 0); !st.ok()) return st;
+  if (absl::Status st = s->Init(first_keyframe_id, first_map_point_id, nullptr, 0); !st.ok()) {
+    return st;
+  }
   return s;
 }
 
@@ -108,14 +114,21 @@ absl::StatusOr<std::unique_ptr<SlamSession>> SlamSession::CreateLocalization(
     const SessionConfig& config, const SessionOptions& options, const datasets::OccupancyGrid& map,
     int64_t map_version) {
   std::unique_ptr<SlamSession> s(new SlamSession(config, options));
-  if (absl::Status st = s->Init(1, &map, map_version); !st.ok()) return st;
+  if (absl::Status st = s->Init(1, 1, &map, map_version); !st.ok()) return st;
   return s;
 }
 
-absl::Status SlamSession::Init(int64_t first_keyframe_id, const datasets::OccupancyGrid* map,
-                               int64_t map_version) {
+absl::Status SlamSession::Init(int64_t first_keyframe_id, int64_t first_map_point_id,
+                               const datasets::OccupancyGrid* map, int64_t map_version) {
   if (absl::Status s = config_.laser.Validate(); !s.ok()) return s;
   if (absl::Status s = options_.Validate(); !s.ok()) return s;
+  if (config_.camera) {
+    absl::MutexLock cam_lock(&cam_mu_);
+    absl::StatusOr<std::unique_ptr<CameraStream>> camera = CameraStream::Create(
+        *config_.camera, options_.visual, options_.visual.vocabulary, first_map_point_id);
+    if (!camera.ok()) return camera.status();
+    camera_ = *std::move(camera);
+  }
   absl::MutexLock lock(&mu_);
   absl::StatusOr<laser::CorridorTracker> tracker = laser::CorridorTracker::Create(options_.tracker);
   if (!tracker.ok()) return tracker.status();
@@ -167,19 +180,21 @@ absl::Status SlamSession::AddOdometry(const OdometryInput& o) {
   odometry_.push_back(o);
   has_odometry_ = true;
   last_odometry_ns_ = o.stamp_ns;
-  // Keep the readings a later scan may still need: scans must be newer than
-  // the last accepted scan, so one reading at or before it suffices.
-  const int64_t keep_from = trajectory_.empty() ? INT64_MIN : trajectory_.back().stamp_ns;
+  // Keep the readings a later scan or camera frame may still need: each must
+  // be newer than the last accepted one of its kind, so one reading at or
+  // before the older of the two suffices.
+  int64_t keep_from = trajectory_.empty() ? INT64_MIN : trajectory_.back().stamp_ns;
+  if (config_.camera) keep_from = std::min(keep_from, last_camera_stamp_ns_.value_or(INT64_MIN));
   while (odometry_.size() > 2 && odometry_[1].stamp_ns <= keep_from) odometry_.pop_front();
   return absl::OkStatus();
 }
 
-absl::StatusOr<Pose2D> SlamSession::OdometryAt(int64_t t) const {
+absl::StatusOr<Pose2D> SlamSession::OdometryAt(int64_t t, const std::string& field) const {
   if (odometry_.empty()) {
-    return absl::FailedPreconditionError("scan.stamp: no odometry received yet");
+    return absl::FailedPreconditionError(absl::StrCat(field, ": no odometry received yet"));
   }
   if (t < odometry_.front().stamp_ns) {
-    return absl::FailedPreconditionError(absl::StrCat("scan.stamp: ", FormatStamp(t),
+    return absl::FailedPreconditionError(absl::StrCat(field, ": ", FormatStamp(t),
                                                       " is before the oldest odometry reading ",
                                                       FormatStamp(odometry_.front().stamp_ns)));
   }
@@ -195,7 +210,7 @@ absl::StatusOr<Pose2D> SlamSession::OdometryAt(int64_t t) const {
   const double dt = static_cast<double>(t - last.stamp_ns) * 1e-9;
   if (dt > options_.max_odometry_extrapolation_s) {
     return absl::FailedPreconditionError(
-        absl::StrFormat("scan.stamp: %.3f s after the last odometry reading (at most %.3f s)", dt,
+        absl::StrFormat("%s: %.3f s after the last odometry reading (at most %.3f s)", field, dt,
                         options_.max_odometry_extrapolation_s));
   }
   if (!last.has_twist || dt == 0) return last.T_odom_base;
@@ -392,6 +407,15 @@ SessionState SlamSession::State() const {
   s.stored_keyframe_count = stored_keyframes_end_;
   s.grid_version = grid_version_;
   s.streaming = streaming_;
+  s.camera_frame_count = camera_frame_count_;
+  s.camera_tracked_count = camera_snapshot_.tracked;
+  s.camera_state = camera_snapshot_.state;
+  s.camera_reason = camera_snapshot_.reason;
+  s.T_map_camera = camera_snapshot_.T_map_camera;
+  s.visual_keyframe_count = camera_snapshot_.keyframes;
+  s.map_point_count = camera_snapshot_.points;
+  s.stored_visual_keyframe_count = camera_snapshot_.stored_keyframes;
+  s.stored_map_point_count = camera_snapshot_.stored_points;
   return s;
 }
 

@@ -2,7 +2,9 @@
 // the session's laser geometry, an odometry buffer (pose priors interpolated
 // to scan stamps), LaserSlam2D (MAPPING) or LaserLocalizer (LOCALIZATION),
 // the CorridorTracker for place classes and door-area events, the
-// trajectory and the keyframe selection.
+// trajectory and the keyframe selection; with a camera, a CameraStream
+// (camera_stream.h: monocular visual SLAM with this odometry as the motion
+// prior, the camera trajectory, place recognition, the visual map export).
 //
 // Frames (REP-105): odometry is T_odom_base; results are T_map_base; the
 // laser sits at laser.T_base_laser in base_link. Stamps are int64
@@ -17,17 +19,25 @@
 //             stamp strictly after the previous scan's.
 //   odometry: pose (and twist) finite; stamp strictly after the previous
 //             reading's.
-// A scan needs odometry at or before its stamp (FAILED_PRECONDITION
-// otherwise) and no further than max_odometry_extrapolation_s past the last
-// reading.
+//   camera:   the session must have a camera; the image (decoded by the
+//             adapter) has the camera's size; stamp strictly after the
+//             previous camera frame's (scans and frames are ordered
+//             independently).
+// A scan or camera frame needs odometry at or before its stamp
+// (FAILED_PRECONDITION otherwise) and no further than
+// max_odometry_extrapolation_s past the last reading.
 //
 // Thread safety: every method may be called from any thread; one mutex per
-// session serialises them (a scan takes a few ms). Sessions are independent.
+// session serialises them (a scan takes a few ms). The camera has its own
+// mutex (a frame takes tens of ms), taken before the session's, so
+// GetSession and scans do not wait for visual tracking. Sessions are
+// independent.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,6 +52,7 @@
 #include "libs/laser/corridor_tracker.h"
 #include "libs/laser/laser_localizer.h"
 #include "libs/laser/laser_slam_2d.h"
+#include "services/slam/camera_stream.h"
 
 namespace signmap::slam_service {
 
@@ -71,6 +82,7 @@ struct SessionConfig {
   std::string map_id;         // map-service map ("office", not "maps/office")
   Pose2D initial_T_map_base;  // LOCALIZATION start
   int64_t create_time_ns = 0;
+  std::optional<CameraGeometry> camera;  // none = laser only
 };
 
 struct SessionOptions {
@@ -90,6 +102,10 @@ struct SessionOptions {
   // Trajectory poses kept per session (~80 B each); older scans are then
   // refused with RESOURCE_EXHAUSTED (end the session and start a new one).
   int64_t max_trajectory_poses = 2'000'000;
+  // The visual SLAM (sessions with a camera); intrinsics and T_base_camera
+  // come from the session's camera; `visual.vocabulary` (shared, may be
+  // null) enables BoW keyframes, relocalization and place recognition.
+  vslam::VisualOdometryOptions visual;
   absl::Status Validate() const;
 };
 
@@ -147,6 +163,13 @@ struct SessionState {
   int64_t scan_count = 0, matched_count = 0, rejected_count = 0, door_event_count = 0;
   int64_t keyframe_count = 0, stored_keyframe_count = 0, grid_version = 0;
   bool streaming = false;
+  // Camera (zero / unset without one).
+  int64_t camera_frame_count = 0, camera_tracked_count = 0;
+  CameraState camera_state = CameraState::kInitializing;
+  std::string camera_reason;
+  std::optional<Eigen::Isometry3d> T_map_camera;  // latest
+  int64_t visual_keyframe_count = 0, map_point_count = 0;
+  int64_t stored_visual_keyframe_count = 0, stored_map_point_count = 0;
 };
 
 // What a MAPPING session has not stored in map-service yet.
@@ -159,10 +182,12 @@ struct PendingResults {
 class SlamSession {
  public:
   // MAPPING. `first_keyframe_id` (> 0) is the id of the session's first
-  // keyframe; later ones count up. INVALID_ARGUMENT for a bad laser or options.
-  static absl::StatusOr<std::unique_ptr<SlamSession>> CreateMapping(const SessionConfig& config,
-                                                                    const SessionOptions& options,
-                                                                    int64_t first_keyframe_id);
+  // keyframe (laser or visual); later ones count up. `first_map_point_id`
+  // (> 0) likewise for the visual map's points. INVALID_ARGUMENT for a bad
+  // laser, camera or options.
+  static absl::StatusOr<std::unique_ptr<SlamSession>> CreateMapping(
+      const SessionConfig& config, const SessionOptions& options, int64_t first_keyframe_id,
+      int64_t first_map_point_id = 1);
   // LOCALIZATION against `map` (version `map_version`), starting at
   // config.initial_T_map_base. Errors of LaserLocalizer::Create.
   static absl::StatusOr<std::unique_ptr<SlamSession>> CreateLocalization(
@@ -174,6 +199,25 @@ class SlamSession {
   // See the file comment. INVALID_ARGUMENT naming the field ("scan.…"),
   // FAILED_PRECONDITION without usable odometry.
   absl::StatusOr<ScanOutcome> AddScan(const ScanInput& scan);
+  // A camera frame: `grey` CV_8UC1 of the camera's size. INVALID_ARGUMENT
+  // naming the field ("camera_frame…") for no camera, a wrong size or a
+  // stamp not after the previous frame's; FAILED_PRECONDITION without
+  // usable odometry. A rejected frame changes nothing (but the count).
+  absl::StatusOr<CameraOutcome> AddCameraFrame(int64_t stamp_ns, const cv::Mat& grey);
+  // Place recognition against the visual keyframes (CameraStream::
+  // RecognizePlace); FAILED_PRECONDITION without a camera.
+  absl::StatusOr<PlaceQueryResult> RecognizePlace(const cv::Mat& grey, int max_results,
+                                                  double min_score) const;
+  // Camera trajectory, paginated as Trajectory(); empty without a camera.
+  std::vector<CameraTrajectoryEntry> CameraTrajectory(int64_t start, int64_t max,
+                                                      bool keyframes_only, int64_t* next) const;
+  // MAPPING with a camera: the visual map not stored yet, and the record of
+  // what was stored (CameraStream::Export / MarkStored).
+  VisualMapExport PendingVisualMap();
+  void MarkVisualStored(const std::vector<int64_t>& keyframe_ids,
+                        const std::vector<int64_t>& point_ids);
+  bool has_camera() const { return config_.camera.has_value(); }
+
   // Closes the corridor tracker's open door tracks (end of a stream) and
   // returns the events among them, in the map frame.
   std::vector<DoorAreaEvent> FlushDoors();
@@ -209,10 +253,11 @@ class SlamSession {
  private:
   SlamSession(const SessionConfig& config, const SessionOptions& options)
       : config_(config), options_(options) {}
-  absl::Status Init(int64_t first_keyframe_id, const datasets::OccupancyGrid* map,
-                    int64_t map_version);
-  // T_odom_base at `stamp_ns`, from the buffer.
-  absl::StatusOr<Pose2D> OdometryAt(int64_t stamp_ns) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status Init(int64_t first_keyframe_id, int64_t first_map_point_id,
+                    const datasets::OccupancyGrid* map, int64_t map_version);
+  // T_odom_base at `stamp_ns`, from the buffer; errors name `field`.
+  absl::StatusOr<Pose2D> OdometryAt(int64_t stamp_ns, const std::string& field = "scan.stamp") const
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   double RelativeS(int64_t stamp_ns) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   std::vector<DoorAreaEvent> ToEvents(const std::vector<laser::DoorEvent>& events)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
@@ -221,7 +266,24 @@ class SlamSession {
   const SessionConfig config_;
   const SessionOptions options_;
 
+  // Camera: taken before mu_ when both are needed.
+  mutable absl::Mutex cam_mu_ ABSL_ACQUIRED_BEFORE(mu_);
+  std::unique_ptr<CameraStream> camera_ ABSL_GUARDED_BY(cam_mu_);
+
   mutable absl::Mutex mu_;
+  // Latest accepted camera frame (odometry older than it may be dropped).
+  std::optional<int64_t> last_camera_stamp_ns_ ABSL_GUARDED_BY(mu_);
+  int64_t camera_frame_count_ ABSL_GUARDED_BY(mu_) = 0;
+  // The camera's counters as of its last frame, for State() without cam_mu_.
+  struct CameraSnapshot {
+    int64_t tracked = 0;
+    CameraState state = CameraState::kInitializing;
+    std::string reason = "waiting for the first camera frame";
+    std::optional<Eigen::Isometry3d> T_map_camera;
+    int64_t keyframes = 0, points = 0, stored_keyframes = 0, stored_points = 0;
+  };
+  CameraSnapshot camera_snapshot_ ABSL_GUARDED_BY(mu_);
+  void UpdateCameraSnapshot() ABSL_EXCLUSIVE_LOCKS_REQUIRED(cam_mu_, mu_);
   std::unique_ptr<laser::LaserSlam2D> slam_ ABSL_GUARDED_BY(mu_);
   std::unique_ptr<laser::LaserLocalizer> localizer_ ABSL_GUARDED_BY(mu_);
   std::optional<laser::CorridorTracker> tracker_ ABSL_GUARDED_BY(mu_);

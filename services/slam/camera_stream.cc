@@ -1,0 +1,253 @@
+#include "services/slam/camera_stream.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "libs/bow/keyframe_database.h"
+#include "libs/vslam/frame.h"
+
+namespace signmap::slam_service {
+namespace {
+
+Eigen::Isometry3d PlanarIso(const Pose2D& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(p.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() << p.x_m, p.y_m, 0.0;
+  return T;
+}
+
+bool FiniteIso(const Eigen::Isometry3d& T) { return T.matrix().allFinite(); }
+
+}  // namespace
+
+const char* CameraStateName(CameraState s) {
+  switch (s) {
+    case CameraState::kInitializing:
+      return "initializing";
+    case CameraState::kOk:
+      return "ok";
+    case CameraState::kLost:
+      return "lost";
+  }
+  return "?";
+}
+
+absl::Status CameraGeometry::Validate() const {
+  const CameraIntrinsics& k = intrinsics;
+  if (k.width_px < 64 || k.width_px > 8192) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("camera.width_px: ", k.width_px, " is outside [64, 8192]"));
+  }
+  if (k.height_px < 64 || k.height_px > 8192) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("camera.height_px: ", k.height_px, " is outside [64, 8192]"));
+  }
+  if (!std::isfinite(k.fx) || k.fx <= 0) {
+    return absl::InvalidArgumentError("camera.fx_px: must be finite and > 0 (0 = uncalibrated)");
+  }
+  if (!std::isfinite(k.fy) || k.fy <= 0) {
+    return absl::InvalidArgumentError("camera.fy_px: must be finite and > 0 (0 = uncalibrated)");
+  }
+  if (!std::isfinite(k.cx)) return absl::InvalidArgumentError("camera.cx_px: not finite");
+  if (!std::isfinite(k.cy)) return absl::InvalidArgumentError("camera.cy_px: not finite");
+  for (double d : {k.k1, k.k2, k.p1, k.p2, k.k3}) {
+    if (!std::isfinite(d)) return absl::InvalidArgumentError("camera.distortion: not finite");
+  }
+  if (!FiniteIso(T_base_camera)) return absl::InvalidArgumentError("camera.mount: not finite");
+  const Eigen::Matrix3d R = T_base_camera.linear();
+  if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) ||
+      std::abs(R.determinant() - 1.0) > 1e-6) {
+    return absl::InvalidArgumentError("camera.mount.orientation: not a rotation");
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::unique_ptr<CameraStream>> CameraStream::Create(
+    const CameraGeometry& camera, vslam::VisualOdometryOptions options,
+    std::shared_ptr<const bow::Vocabulary> vocabulary, int64_t first_map_point_id) {
+  if (absl::Status s = camera.Validate(); !s.ok()) return s;
+  if (first_map_point_id < 1) {
+    return absl::InvalidArgumentError("first_map_point_id: must be > 0");
+  }
+  options.intrinsics = camera.intrinsics;
+  options.T_base_camera = camera.T_base_camera;
+  options.vocabulary = std::move(vocabulary);
+  options.vocabulary_path.clear();
+  options.localization_only = false;
+  std::unique_ptr<CameraStream> s(new CameraStream());
+  s->camera_ = camera;
+  s->next_point_id_ = first_map_point_id;
+  absl::StatusOr<vslam::PinholeCamera> pinhole = vslam::PinholeCamera::Create(camera.intrinsics);
+  if (!pinhole.ok()) return pinhole.status();
+  s->pinhole_ = *pinhole;
+  absl::StatusOr<std::unique_ptr<vision::OrbExtractor>> extractor =
+      vision::CreateOrbExtractor(options.orb);
+  if (!extractor.ok()) return extractor.status();
+  s->query_extractor_ = *std::move(extractor);
+  absl::StatusOr<std::unique_ptr<vslam::VisualOdometry>> vo =
+      vslam::VisualOdometry::Create(options);
+  if (!vo.ok()) return vo.status();
+  s->vo_ = *std::move(vo);
+  return s;
+}
+
+int64_t CameraStream::SessionKeyframeId(int64_t vslam_id) const {
+  auto it = keyframe_ids_.find(vslam_id);
+  return it == keyframe_ids_.end() ? 0 : it->second;
+}
+
+absl::StatusOr<CameraOutcome> CameraStream::Track(
+    int64_t stamp_ns, double stamp_s, int64_t t0_ns, const cv::Mat& grey,
+    const Pose2D& T_odom_base, const Pose2D& T_map_odom,
+    const std::function<int64_t()>& allocate_keyframe_id) {
+  if (last_stamp_ns_ && stamp_ns <= *last_stamp_ns_) {
+    return absl::InvalidArgumentError("camera_frame.stamp: not after the previous camera frame's");
+  }
+  absl::StatusOr<vslam::TrackResult> r = vo_->Track(stamp_s, grey, T_odom_base);
+  if (!r.ok()) {
+    return absl::Status(r.status().code(), absl::StrCat("camera_frame: ", r.status().message()));
+  }
+  if (!T_map_vmap_) {
+    T_map_vmap_ = PlanarIso(T_map_odom);
+    t0_ns_ = t0_ns;
+  }
+  last_stamp_ns_ = stamp_ns;
+
+  CameraOutcome out;
+  out.stamp_ns = stamp_ns;
+  switch (r->state) {
+    case vslam::TrackingState::kOk:
+      out.state = CameraState::kOk;
+      ++tracked_count_;
+      break;
+    case vslam::TrackingState::kLost:
+      out.state = CameraState::kLost;
+      break;
+    case vslam::TrackingState::kNotInitialized:
+      out.state = CameraState::kInitializing;
+      break;
+  }
+  out.reason = out.state == CameraState::kOk ? "" : r->reason;
+  if (out.state != CameraState::kOk && out.reason.empty()) {
+    out.reason = out.state == CameraState::kLost ? "tracking failed" : "not initialized yet";
+  }
+  out.T_map_camera = *T_map_vmap_ * r->T_map_camera;
+  out.T_map_base = out.T_map_camera * camera_.T_base_camera.inverse();
+  out.pose_from_odometry = out.state != CameraState::kOk;
+  out.feature_count = r->num_features;
+  out.tracked_point_count = r->num_tracked;
+
+  // New keyframes: the map's ids only grow (Map never reuses one), so every
+  // id without a session id is new — the two of an initialization included.
+  for (const auto& [id, kf] : vo_->map().keyframes()) {
+    if (keyframe_ids_.count(id)) continue;
+    const int64_t session_id = allocate_keyframe_id();
+    keyframe_ids_[id] = session_id;
+    VisualKeyframeCreated e;
+    e.keyframe_id = session_id;
+    e.initialization = r->initialized_now;
+    e.reason = r->initialized_now ? vslam::KeyframeReason::kNone : r->keyframe_reason;
+    out.keyframes.push_back(e);
+  }
+  if (r->relocalized_keyframe_id >= 0) {
+    out.relocalized_keyframe_id = SessionKeyframeId(r->relocalized_keyframe_id);
+  }
+  out.map_point_count = static_cast<int64_t>(vo_->map().num_points());
+  out.keyframe_count = static_cast<int64_t>(vo_->map().num_keyframes());
+
+  state_ = out.state;
+  reason_ = out.reason;
+  CameraTrajectoryEntry entry{stamp_ns, out.T_map_camera, out.T_map_base,
+                              out.state == CameraState::kOk, !out.keyframes.empty()};
+  if (entry.keyframe) keyframe_entries_.push_back(static_cast<int64_t>(trajectory_.size()));
+  trajectory_.push_back(entry);
+  return out;
+}
+
+absl::StatusOr<PlaceQueryResult> CameraStream::RecognizePlace(const cv::Mat& grey, int max_results,
+                                                              double min_score) const {
+  const bow::KeyframeDatabase* db = vo_->keyframe_database();
+  if (db == nullptr || vo_->vocabulary() == nullptr) {
+    return absl::FailedPreconditionError(
+        "the server has no BoW vocabulary (start it with --vocabulary_path)");
+  }
+  if (max_results < 1) return absl::InvalidArgumentError("max_results: must be >= 1");
+  if (!(min_score >= 0 && min_score <= 1)) {
+    return absl::InvalidArgumentError("min_score: must be in [0, 1]");
+  }
+  absl::StatusOr<vslam::Frame> frame = vslam::MakeFrame(0, 0.0, grey, *query_extractor_, *pinhole_);
+  if (!frame.ok()) {
+    return absl::Status(frame.status().code(), absl::StrCat("image: ", frame.status().message()));
+  }
+  PlaceQueryResult out;
+  out.feature_count = static_cast<int>(frame->size());
+  out.database_size = static_cast<int64_t>(db->size());
+  if (frame->descriptors.empty() || !T_map_vmap_) return out;
+  absl::StatusOr<bow::BowVector> bow = vo_->vocabulary()->Transform(frame->descriptors);
+  if (!bow.ok()) return bow.status();
+  bow::QueryOptions q;
+  q.max_results = max_results;
+  q.min_score = min_score;
+  absl::StatusOr<std::vector<bow::KeyframeMatch>> matches = db->Query(*bow, q);
+  if (!matches.ok()) return matches.status();
+  for (const bow::KeyframeMatch& m : *matches) {
+    const vslam::KeyFrame* kf = vo_->map().keyframe(static_cast<int64_t>(m.keyframe_id));
+    if (kf == nullptr) continue;  // erased since (the database follows the map)
+    PlaceCandidate c;
+    c.keyframe_id = SessionKeyframeId(kf->id);
+    c.score = m.score;
+    c.T_map_camera = *T_map_vmap_ * kf->T_cw.inverse();
+    c.T_map_base = c.T_map_camera * camera_.T_base_camera.inverse();
+    c.stamp_ns = t0_ns_ + static_cast<int64_t>(std::llround(kf->stamp_s * 1e9));
+    out.candidates.push_back(c);
+  }
+  return out;
+}
+
+VisualMapExport CameraStream::Export() {
+  VisualMapExport out;
+  if (!T_map_vmap_) return out;
+  const vslam::Map& map = vo_->map();
+  for (const auto& [id, kf] : map.keyframes()) {
+    const int64_t sid = SessionKeyframeId(id);
+    if (sid == 0 || stored_keyframes_.count(sid)) continue;
+    VisualMapExport::Keyframe k;
+    k.id = sid;
+    k.stamp_ns = t0_ns_ + static_cast<int64_t>(std::llround(kf.stamp_s * 1e9));
+    k.T_map_camera = *T_map_vmap_ * kf.T_cw.inverse();
+    k.bow = kf.bow;
+    out.keyframes.push_back(std::move(k));
+  }
+  for (const auto& [id, p] : map.points()) {
+    if (!p.p_w.allFinite()) continue;
+    auto it = point_ids_.find(id);
+    if (it == point_ids_.end()) it = point_ids_.emplace(id, next_point_id_++).first;
+    if (stored_points_.count(it->second)) continue;
+    VisualMapExport::Point q;
+    q.id = it->second;
+    q.p_map = *T_map_vmap_ * p.p_w;
+    if (p.descriptor.rows == 1 && p.descriptor.cols == 32 && p.descriptor.type() == CV_8UC1) {
+      q.descriptor.assign(reinterpret_cast<const char*>(p.descriptor.ptr<uint8_t>(0)), 32);
+    }
+    for (const auto& [kf_id, keypoint] : p.observations) {
+      const int64_t sid = SessionKeyframeId(kf_id);
+      if (sid > 0) q.keyframe_ids.push_back(sid);
+    }
+    out.points.push_back(std::move(q));
+  }
+  std::sort(out.keyframes.begin(), out.keyframes.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
+  std::sort(out.points.begin(), out.points.end(),
+            [](const auto& a, const auto& b) { return a.id < b.id; });
+  return out;
+}
+
+void CameraStream::MarkStored(const std::vector<int64_t>& keyframe_ids,
+                              const std::vector<int64_t>& point_ids) {
+  stored_keyframes_.insert(keyframe_ids.begin(), keyframe_ids.end());
+  stored_points_.insert(point_ids.begin(), point_ids.end());
+}
+
+}  // namespace signmap::slam_service

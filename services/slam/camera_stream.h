@@ -1,0 +1,189 @@
+// CameraStream — the camera part of one slam-service session, without gRPC:
+// the session's camera (intrinsics and mount), a vslam::VisualOdometry fed
+// with the stream's frames and the wheel odometry interpolated to their
+// stamps (motion prior and metric scale), the anchoring of the visual map in
+// the session's map frame, the keyframe ids it shares with the laser
+// keyframes, the camera trajectory, place recognition against the tracker's
+// keyframe database, and the export of the visual map for map-service.
+//
+// Frames: VisualOdometry's own frame `vmap` is the odometry frame (odom); it
+// is placed in the session's `map` once, at the first camera frame, by the
+// laser's T_map_odom of that moment (T_map_vmap, fixed afterwards). Every
+// pose this class returns is in `map`: T_map_camera = T_map_vmap ·
+// T_vmap_camera, T_map_base = T_map_camera · T_base_camera⁻¹. The camera's
+// optical frame is x right, y down, z forward [m].
+//
+// Keyframe ids: a new visual keyframe gets its id from the session's counter
+// (the callback given to Track), so laser and visual keyframes never share
+// an id in map-service. Map point ids are assigned at export, counting up
+// from the first id given to Create.
+//
+// Not thread-safe: SlamSession serialises the calls (its camera mutex).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "libs/bow/bow_vector.h"
+#include "libs/bow/vocabulary.h"
+#include "libs/common/sensor_types.h"
+#include "libs/vision/orb_extractor.h"
+#include "libs/vslam/camera.h"
+#include "libs/vslam/keyframe_policy.h"
+#include "libs/vslam/tracker.h"
+
+namespace signmap::slam_service {
+
+// The session's camera: pinhole intrinsics with plumb_bob distortion and the
+// mount T_base_camera (optical frame in base_link).
+struct CameraGeometry {
+  CameraIntrinsics intrinsics;  // width/height [px], fx, fy, cx, cy [px], k1..k3
+  Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
+  // INVALID_ARGUMENT "camera.<field>: …" (fx/fy > 0, finite values, sizes
+  // in [64, 8192], a rigid mount).
+  absl::Status Validate() const;
+};
+
+// Camera tracking state as the session reports it (vslam's
+// kNotInitialized is INITIALIZING).
+enum class CameraState { kInitializing, kOk, kLost };
+
+struct VisualKeyframeCreated {
+  int64_t keyframe_id = 0;  // the session's id (> 0)
+  bool initialization = false;  // one of the two initialization keyframes
+  vslam::KeyframeReason reason = vslam::KeyframeReason::kNone;  // otherwise
+};
+
+struct CameraOutcome {
+  int64_t stamp_ns = 0;
+  CameraState state = CameraState::kInitializing;
+  std::string reason;  // empty when OK
+  Eigen::Isometry3d T_map_camera = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();
+  bool pose_from_odometry = true;  // state not OK
+  std::vector<VisualKeyframeCreated> keyframes;
+  int feature_count = 0;
+  int tracked_point_count = 0;
+  int64_t map_point_count = 0;  // in the visual map after the frame
+  int64_t keyframe_count = 0;
+  int64_t relocalized_keyframe_id = 0;  // session id; 0 = none
+};
+
+struct CameraTrajectoryEntry {
+  int64_t stamp_ns = 0;
+  Eigen::Isometry3d T_map_camera = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();
+  bool ok = false;        // tracked OK
+  bool keyframe = false;  // made a keyframe
+};
+
+// The visual map in `map`, with the session's ids, for map-service.
+struct VisualMapExport {
+  struct Keyframe {
+    int64_t id = 0;
+    int64_t stamp_ns = 0;
+    Eigen::Isometry3d T_map_camera = Eigen::Isometry3d::Identity();
+    bow::BowVector bow;  // empty without a vocabulary
+  };
+  struct Point {
+    int64_t id = 0;
+    Eigen::Vector3d p_map = Eigen::Vector3d::Zero();  // [m]
+    std::string descriptor;  // 32 bytes (ORB, OpenCV byte order)
+    std::vector<int64_t> keyframe_ids;  // session ids of the observing keyframes
+  };
+  std::vector<Keyframe> keyframes;  // by id
+  std::vector<Point> points;        // by id
+};
+
+struct PlaceCandidate {
+  int64_t keyframe_id = 0;  // session id
+  double score = 0.0;       // L1 score in [0, 1]
+  Eigen::Isometry3d T_map_camera = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();
+  int64_t stamp_ns = 0;
+};
+
+struct PlaceQueryResult {
+  std::vector<PlaceCandidate> candidates;  // best first
+  int feature_count = 0;
+  int64_t database_size = 0;
+};
+
+class CameraStream {
+ public:
+  // `options` are the tracker's settings; intrinsics, T_base_camera and the
+  // vocabulary (may be null: no BoW, no place recognition) are set here.
+  // `first_map_point_id` > 0. INVALID_ARGUMENT for a bad camera or options.
+  static absl::StatusOr<std::unique_ptr<CameraStream>> Create(
+      const CameraGeometry& camera, vslam::VisualOdometryOptions options,
+      std::shared_ptr<const bow::Vocabulary> vocabulary, int64_t first_map_point_id);
+
+  // One frame. `grey` is CV_8UC1 of the camera's size; `stamp_ns` strictly
+  // after the previous frame's (checked by the caller, re-checked here);
+  // `stamp_s` the same stamp in the session's relative seconds;
+  // `T_odom_base` odometry at the stamp; `T_map_odom` the laser's current
+  // correction (used at the first frame only); `allocate_keyframe_id` gives
+  // the id of each new keyframe. INVALID_ARGUMENT from the tracker.
+  absl::StatusOr<CameraOutcome> Track(int64_t stamp_ns, double stamp_s, int64_t t0_ns,
+                                      const cv::Mat& grey, const Pose2D& T_odom_base,
+                                      const Pose2D& T_map_odom,
+                                      const std::function<int64_t()>& allocate_keyframe_id);
+
+  // Ranks the keyframes by BoW L1 score against `grey` (CV_8UC1, camera
+  // size). FAILED_PRECONDITION without a vocabulary; INVALID_ARGUMENT for
+  // max_results < 1 or min_score outside [0, 1].
+  absl::StatusOr<PlaceQueryResult> RecognizePlace(const cv::Mat& grey, int max_results,
+                                                  double min_score) const;
+
+  // The current visual map minus what MarkStored recorded; assigns ids to
+  // points that have none yet (stable across calls).
+  VisualMapExport Export();
+  // Records stored keyframes / points (by session id) so Export skips them.
+  void MarkStored(const std::vector<int64_t>& keyframe_ids, const std::vector<int64_t>& point_ids);
+
+  const std::vector<CameraTrajectoryEntry>& trajectory() const { return trajectory_; }
+  const std::vector<int64_t>& keyframe_trajectory_index() const { return keyframe_entries_; }
+  std::optional<int64_t> last_stamp_ns() const { return last_stamp_ns_; }
+  int64_t tracked_count() const { return tracked_count_; }
+  CameraState state() const { return state_; }
+  const std::string& reason() const { return reason_; }
+  size_t num_keyframes() const { return vo_->map().num_keyframes(); }
+  size_t num_points() const { return vo_->map().num_points(); }
+  int64_t stored_keyframe_count() const { return static_cast<int64_t>(stored_keyframes_.size()); }
+  int64_t stored_point_count() const { return static_cast<int64_t>(stored_points_.size()); }
+  const CameraGeometry& camera() const { return camera_; }
+
+ private:
+  CameraStream() = default;
+  int64_t SessionKeyframeId(int64_t vslam_id) const;  // 0 when unknown
+
+  CameraGeometry camera_;
+  std::unique_ptr<vslam::VisualOdometry> vo_;
+  std::unique_ptr<vision::OrbExtractor> query_extractor_;  // place recognition
+  std::optional<vslam::PinholeCamera> pinhole_;
+  std::optional<Eigen::Isometry3d> T_map_vmap_;  // set at the first frame
+  int64_t t0_ns_ = 0;
+  std::optional<int64_t> last_stamp_ns_;
+  std::vector<CameraTrajectoryEntry> trajectory_;
+  std::vector<int64_t> keyframe_entries_;  // indices into trajectory_
+  std::map<int64_t, int64_t> keyframe_ids_;  // vslam id → session id
+  std::map<int64_t, int64_t> point_ids_;     // vslam id → session id
+  int64_t next_point_id_ = 1;
+  std::set<int64_t> stored_keyframes_, stored_points_;  // session ids
+  int64_t tracked_count_ = 0;
+  CameraState state_ = CameraState::kInitializing;
+  std::string reason_ = "waiting for the first camera frame";
+};
+
+const char* CameraStateName(CameraState s);
+
+}  // namespace signmap::slam_service
