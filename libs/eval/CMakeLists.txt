@@ -30,10 +30,10 @@ signmap_cc_test(
 # accuracy of the semantic map from simulator mapping runs through the real
 # OCR (map_eval.h). Part of signmap::eval so that the CLI links it as is.
 target_sources(signmap_eval PRIVATE
-  map_eval.cc map_eval_geometry.cc map_eval_metrics.cc map_eval_report.cc map_eval_run.cc
+  map_eval.cc map_eval_metrics.cc map_eval_report.cc map_eval_run.cc
   map_eval.h map_eval_geometry.h map_eval_metrics.h map_eval_run.h)
 target_link_libraries(signmap_eval PUBLIC signmap::semantic_map signmap::semantic_map_exports
-                      signmap::laser opencv_calib3d)
+                      signmap::laser signmap::placement opencv_calib3d)
 
 # Placement geometry and scoring on synthetic input, then a short hotel5 run
 # (first 15 m) through the real OCR: needs the PP-OCR models like ocr_dnn_test.

@@ -1,4 +1,4 @@
-#include "libs/eval/map_eval_geometry.h"
+#include "libs/placement/wall_placement.h"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 
-namespace signmap::eval {
+namespace signmap::placement {
 namespace {
 
 // The unit ray through pixel (u, v) in the optical frame.
@@ -81,7 +81,7 @@ absl::StatusOr<WallPlacement> PlaceOnWall(const cv::Point2f& center_px,
     const double den = Cross(d2, e);
     if (std::abs(den) < 1e-12) continue;
     const Eigen::Vector2d w = pts[i] - o2;
-    const double t = Cross(w, e) / den;  // along the ray
+    const double t = Cross(w, e) / den;   // along the ray
     const double s = Cross(w, d2) / den;  // along the segment, [0, 1] inside
     if (t > 0 && s >= 0 && s <= 1 && t < best_t) {
       best_t = t;
@@ -90,7 +90,8 @@ absl::StatusOr<WallPlacement> PlaceOnWall(const cv::Point2f& center_px,
     }
   }
   if (!std::isfinite(best_t)) {
-    return absl::NotFoundError(absl::StrCat(kNoWallHit, ": the ray crosses no joined scan segment"));
+    return absl::NotFoundError(
+        absl::StrCat(kNoWallHit, ": the ray crosses no joined scan segment"));
   }
   const Eigen::Vector2d hit = o2 + best_t * d2;
   const double range = best_t * d2.norm();
@@ -135,4 +136,4 @@ absl::StatusOr<WallPlacement> PlaceOnWall(const cv::Point2f& center_px,
   return out;
 }
 
-}  // namespace signmap::eval
+}  // namespace signmap::placement
