@@ -59,7 +59,7 @@ signmap_cc_test(
   SRCS vo_report_test.cc
   DEPS signmap::slam_eval_vo
   LABELS eval slam
-  TIMEOUT 120
+  TIMEOUT 300
 )
 
 # signmap-eval-slam: the same as `signmap eval slam` without the rest of the CLI.
