@@ -3,11 +3,25 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 #include <string>
 
 #include "absl/strings/str_cat.h"
 
 namespace signmap::vslam {
+
+Eigen::Isometry3d IsometryFromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
+  cv::Mat R;
+  cv::Rodrigues(rvec, R);
+  Eigen::Matrix3d Re;
+  Eigen::Vector3d te;
+  cv::cv2eigen(R, Re);
+  cv::cv2eigen(tvec, te);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Re;
+  T.translation() = te;
+  return T;
+}
 
 absl::StatusOr<PinholeCamera> PinholeCamera::Create(const CameraIntrinsics& k) {
   if (!(k.fx > 0.0) || !std::isfinite(k.fx))

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -14,6 +15,10 @@
 #include "libs/common/sensor_types.h"
 
 namespace signmap::vslam {
+
+// The transform of an OpenCV (rvec, tvec) pair, as cv::solvePnP returns it
+// (Rodrigues rotation vector, translation [m]; both 3x1 CV_64F): x_c = R x_w + t.
+Eigen::Isometry3d IsometryFromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec);
 
 class PinholeCamera {
  public:

@@ -160,14 +160,7 @@ absl::StatusOr<LoopVerification> VerifyLoopCandidate(const PinholeCamera& camera
     v.reason = absl::StrFormat("%d PnP inliers < %d", v.pnp_inliers, o.min_pnp_inliers);
     return v;
   }
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  Eigen::Matrix3d Re;
-  Eigen::Vector3d te;
-  cv::cv2eigen(R, Re);
-  cv::cv2eigen(tvec, te);
-  f.T_cw.linear() = Re;
-  f.T_cw.translation() = te;
+  f.T_cw = IsometryFromRvecTvec(rvec, tvec);
   if (!f.T_cw.matrix().allFinite()) {
     v.reason = "PnP pose not finite";
     return v;

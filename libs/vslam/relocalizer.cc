@@ -139,15 +139,7 @@ Attempt TryCandidate(const PinholeCamera& camera, const Map& map, const KeyFrame
     a.why = absl::StrFormat("%d matches, %d PnP inliers", obj.size(), inliers.size());
     return a;
   }
-  cv::Mat R;
-  cv::Rodrigues(rvec, R);
-  Eigen::Matrix3d Re;
-  Eigen::Vector3d te;
-  cv::cv2eigen(R, Re);
-  cv::cv2eigen(tvec, te);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Re;
-  T.translation() = te;
+  Eigen::Isometry3d T = IsometryFromRvecTvec(rvec, tvec);
   if (!T.matrix().allFinite()) {
     a.why = "PnP pose not finite";
     return a;

@@ -362,7 +362,7 @@ void VisualOdometry::TrackLocalMap(Frame& frame, const Eigen::Isometry3d& T_map_
   }
   Eigen::Isometry3d T_cw = frame.T_cw;
   try {
-    cv::Mat rvec, tvec, R;
+    cv::Mat rvec, tvec;
     cv::Mat Rm;
     cv::eigen2cv(Eigen::Matrix3d(T_cw.linear()), Rm);
     cv::Rodrigues(Rm, rvec);
@@ -372,14 +372,7 @@ void VisualOdometry::TrackLocalMap(Frame& frame, const Eigen::Isometry3d& T_map_
                            options_.pnp_iterations, options_.pnp_threshold_px, 0.99, inliers,
                            cv::SOLVEPNP_ITERATIVE) &&
         static_cast<int>(inliers.size()) >= options_.min_tracked / 2) {
-      cv::Rodrigues(rvec, R);
-      Eigen::Matrix3d Re;
-      Eigen::Vector3d te;
-      cv::cv2eigen(R, Re);
-      cv::cv2eigen(tvec, te);
-      Eigen::Isometry3d T_pnp = Eigen::Isometry3d::Identity();
-      T_pnp.linear() = Re;
-      T_pnp.translation() = te;
+      const Eigen::Isometry3d T_pnp = IsometryFromRvecTvec(rvec, tvec);
       // Accept the PnP pose only when consistent with the odometry prior.
       const Eigen::Isometry3d d = T_pnp * T_cw.inverse();
       if (T_pnp.matrix().allFinite() && d.translation().norm() < 0.5 &&
