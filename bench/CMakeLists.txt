@@ -8,7 +8,7 @@ endforeach()
 # Spawns the real signmap-ocr-service and measures latency, accuracy and fleet
 # load over gRPC (issue 3 "Serving a fleet"). Targets named here are defined
 # later (services/), which CMake resolves at generate time.
-signmap_cc_binary(NAME ocr_fleet_bench SRCS ocr_fleet_bench.cc ocr_service_process.cc
+signmap_cc_binary(NAME ocr_fleet_bench SRCS ocr_fleet_bench.cc ocr_bench_frames.cc ocr_service_process.cc
   DEPS signmap::sim signmap::proto_ocr signmap::runtime_flags gRPC::grpc++ opencv_imgcodecs)
 target_compile_definitions(ocr_fleet_bench PRIVATE
   SIGNMAP_OCR_SERVICE_BINARY="$<TARGET_FILE:signmap-ocr-service>")

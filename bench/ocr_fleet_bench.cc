@@ -5,7 +5,7 @@
 //   cmake --build build --target ocr_fleet_bench   # builds the service too
 //   build/bin/ocr_fleet_bench --duration_s=60 --out=/tmp/ocr_fleet.md
 //
-// Frames: hotel5 door-area views (d501..d530, --views_per_door each), 640x480,
+// Frames (ocr_bench_frames.h): hotel5 door-area views (d501..d530, --views_per_door each), 640x480,
 // easy/medium alternating, JPEG q85 as a robot sends them. A view starts from
 // sim::ViewpointForPlate and varies the wall standoff (0.55-0.9 m; the
 // corridor is 1.85 m wide), the position along the wall (+-0.35 m), the
@@ -23,7 +23,11 @@
 //     random phase, --deadline_ms, one call in flight; --workers=2 unpinned.
 // (c) The same with --overload_robots: RESOURCE_EXHAUSTED vs
 //     DEADLINE_EXCEEDED, and how fast rejections come back.
-// (b, c) use the pick from (a) — the lowest CPU p50 among the rows meeting
+// (m) Memory: for each --memory_workers x --memory_second_look, a service
+//     on all CPUs, its VmRSS after start-up (engines loaded and warmed),
+//     then a burst of --memory_robots robots for --memory_duration_s, then
+//     VmRSS and VmHWM (peak) again. Every table also has RSS columns.
+// (b, c, m) use the pick from (a) — the lowest CPU p50 among the rows meeting
 // the accuracy and boxes goals — unless --fleet_config is given. The bench
 // pins itself to --client_cpu (default 0). Each row records the load average.
 #include <grpcpp/grpcpp.h>
@@ -48,7 +52,9 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
+#include "bench/ocr_bench_frames.h"
 #include "bench/ocr_service_process.h"
 #include "libs/sim/builtin_worlds.h"
 #include "libs/sim/camera.h"
@@ -72,6 +78,11 @@ struct BenchFlags {
   std::string sizes = "640x480,480x352,320x256";
   std::string recognizers = "tesseract,ppocr";
   std::string fleet_config;  // "480x352/tesseract"; empty = picked from (a)
+  std::string service_args;  // extra service flags for every start, comma-separated
+  std::string memory_workers = "1,2,default";
+  std::string memory_second_look = "true,false";
+  int memory_robots = 8;
+  double memory_duration_s = 10.0;
   int views_per_door = 4;
   int max_frames = 0;  // 0 = all
   int warmup = 3;
@@ -91,10 +102,7 @@ struct BenchFlags {
   int64_t seed = 1;
 };
 
-struct Frame {
-  std::string jpeg;
-  std::string room;  // ground truth, e.g. "517"
-};
+using signmap::bench::Frame;
 
 double LoadAverage1() {
   double a = -1;
@@ -111,6 +119,7 @@ double Percentile(std::vector<double> v, double q) {
 }
 
 std::string Ms(double v) { return std::isnan(v) ? "–" : absl::StrFormat("%.0f", v); }
+std::string MiB(int64_t kib) { return kib < 0 ? "–" : absl::StrFormat("%.0f", kib / 1024.0); }
 
 Clock::duration Seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
@@ -125,72 +134,6 @@ T OrDie(absl::StatusOr<T> v) {
   return std::move(*v);
 }
 
-// ---------------------------------------------------------------- frames
-
-std::vector<Frame> RenderFrames(const BenchFlags& f) {
-  const sim::World world = OrDie(sim::BuiltinWorld("hotel5"));
-  std::vector<std::unique_ptr<sim::CameraRenderer>> renderers;
-  for (sim::Difficulty d : {sim::Difficulty::kEasy, sim::Difficulty::kMedium}) {
-    sim::CameraOptions options;
-    options.difficulty = d;
-    options.seed = static_cast<uint64_t>(f.seed);
-    renderers.push_back(OrDie(sim::CameraRenderer::Create(world, options)));
-  }
-  std::mt19937_64 rng(static_cast<uint64_t>(f.seed));
-  auto uniform = [&rng](double lo, double hi) {
-    return std::uniform_real_distribution<double>(lo, hi)(rng);
-  };
-  std::vector<Frame> frames;
-  uint64_t frame_index = 0;
-  int dropped = 0;
-  for (int view = 0; view < f.views_per_door; ++view) {  // views outer: a cut keeps every door
-    for (size_t k = 0; k < world.doors.size(); ++k) {
-      const sim::Door& door = world.doors[k];
-      if (!door.plate || door.plate->lines.empty()) continue;
-      const sim::CameraRenderer& renderer = *renderers[(k + view) % renderers.size()];
-      const Eigen::Vector2d plate = sim::PlateCenter(door, *door.plate);
-      bool kept = false;
-      for (int attempt = 0; attempt < 20 && !kept; ++attempt) {
-        sim::CameraMount mount;
-        auto vp = sim::ViewpointForPlate(world, door.id, mount, uniform(0.55, 0.9));
-        if (!vp.ok()) break;
-        signmap::Pose2D base = vp->T_map_base;
-        if (uniform(0, 1) < 0.5)
-          base.yaw_rad = signmap::Pose2D::NormalizeAngle(base.yaw_rad + M_PI);
-        const double along_m = uniform(-0.35, 0.35);
-        base.x_m += along_m * std::cos(base.yaw_rad);
-        base.y_m += along_m * std::sin(base.yaw_rad);
-        mount.pan_rad = sim::PanToward(base, mount, plate) + uniform(-0.1, 0.1);
-        const Eigen::Vector2d cam = base.Apply({mount.x_m, mount.y_m});
-        mount.tilt_rad =
-            std::atan2(door.plate->center_height_m - mount.height_m, (plate - cam).norm()) +
-            uniform(-0.03, 0.03);
-        sim::RenderedView rendered = renderer.Render(base, mount, frame_index);
-        for (const sim::VisibleText& t : rendered.texts) {
-          if (t.source != sim::VisibleText::Source::kPlate || t.index != static_cast<int>(k)) {
-            continue;
-          }
-          bool inside = t.visible_fraction >= 0.9 && t.corners_px.size() == 4;
-          for (const cv::Point2f& p : t.corners_px) {
-            inside = inside && p.x >= 8 && p.y >= 8 && p.x <= rendered.bgr.cols - 8 &&
-                     p.y <= rendered.bgr.rows - 8;
-          }
-          if (!inside) break;
-          std::vector<uchar> jpeg;
-          cv::imencode(".jpg", rendered.bgr, jpeg, {cv::IMWRITE_JPEG_QUALITY, f.jpeg_quality});
-          frames.push_back({std::string(jpeg.begin(), jpeg.end()), door.plate->lines.front()});
-          kept = true;
-        }
-        ++frame_index;
-      }
-      if (!kept) ++dropped;
-      if (f.max_frames > 0 && static_cast<int>(frames.size()) >= f.max_frames) return frames;
-    }
-  }
-  if (dropped > 0) std::cerr << "note: " << dropped << " door views found no clear viewpoint\n";
-  return frames;
-}
-
 // ---------------------------------------------------------------- service
 
 // The service with the flags every phase uses; exits when it does not start.
@@ -198,6 +141,9 @@ std::unique_ptr<ServiceProcess> StartService(const BenchFlags& f, std::vector<st
                                              int cpu, const std::string& dir) {
   args.insert(args.end(),
               {"--metrics_address=", "--detectors=db", "--recognizers=" + f.recognizers});
+  for (const absl::string_view a : absl::StrSplit(f.service_args, ',', absl::SkipEmpty())) {
+    args.emplace_back(a);
+  }
   if (!f.model_dir.empty()) args.push_back("--model_dir=" + f.model_dir);
   if (f.queue_capacity >= 0) args.push_back(absl::StrCat("--queue_capacity=", f.queue_capacity));
   auto service = std::make_unique<ServiceProcess>(f.service_binary, args, cpu, dir);
@@ -265,6 +211,7 @@ struct ConfigResult {
   int frames = 0, errors = 0;
   double p50 = 0, p90 = 0, p99 = 0, cpu_p50 = 0, cpu_mean = 0;
   double exact_top = 0, exact_any = 0, boxes = 0, lines = 0, load = 0;
+  ServiceProcess::Memory start_memory, end_memory;  // after start-up; after this row
   bool MeetsGoals(const BenchFlags& f) const {
     return errors == 0 && exact_top >= f.accuracy_goal && boxes <= f.boxes_goal;
   }
@@ -281,6 +228,7 @@ std::vector<ConfigResult> RunSingleCore(const BenchFlags& f, const std::vector<F
     const auto service = StartService(
         f, {"--workers=1", "--db_input_width_px=" + wh.at(0), "--db_input_height_px=" + wh.at(1)},
         f.single_core_cpu, dir);
+    const ServiceProcess::Memory start_memory = service->ResidentMemory();
     auto stub = v1::OcrService::NewStub(OwnChannel(service->target()));
     // Boxes per frame: detection alone, not timed.
     double boxes = 0;
@@ -332,6 +280,8 @@ std::vector<ConfigResult> RunSingleCore(const BenchFlags& f, const std::vector<F
       r.exact_any = static_cast<double>(any) / r.frames;
       r.lines = static_cast<double>(lines) / r.frames;
       r.load = LoadAverage1();
+      r.start_memory = start_memory;
+      r.end_memory = service->ResidentMemory();
       std::cerr << absl::StrFormat("(a) %s %s: p50 %.0f ms, cpu %.0f ms, exact %.3f\n", size,
                                    recognizer, r.p50, r.cpu_p50, r.exact_top);
       results.push_back(r);
@@ -355,24 +305,33 @@ struct FleetResult {
   int robots = 0;
   std::vector<CallRecord> calls;
   double duration_s = 0, cpu_cores = 0, load = 0;
+  int workers = 0;  // 0 = the service's default
+  std::string service_flags;  // the phase's own extra flags
+  // After start-up (engines loaded), after the warm-up calls, after the run.
+  ServiceProcess::Memory start_memory, warm_memory, end_memory;
 };
 
+// `workers` <= 0: the service's default; `extra_args`: more service flags.
 FleetResult RunFleet(const BenchFlags& f, const std::vector<Frame>& frames, const std::string& size,
                      const std::string& recognizer, int robots, double duration_s,
-                     const std::string& phase, const std::string& dir) {
+                     const std::string& phase, const std::string& dir, int workers,
+                     const std::vector<std::string>& extra_args = {}) {
   const std::vector<std::string> wh = absl::StrSplit(size, 'x');
-  const auto service =
-      StartService(f,
-                   {absl::StrCat("--workers=", f.fleet_workers), "--db_input_width_px=" + wh.at(0),
-                    "--db_input_height_px=" + wh.at(1)},
-                   /*cpu=*/-1, dir);
-  {  // warm both workers
+  std::vector<std::string> args = {"--db_input_width_px=" + wh.at(0),
+                                   "--db_input_height_px=" + wh.at(1)};
+  if (workers > 0) args.push_back(absl::StrCat("--workers=", workers));
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  const auto service = StartService(f, args, /*cpu=*/-1, dir);
+  FleetResult result;
+  result.start_memory = service->ResidentMemory();
+  {  // warm the workers
     auto stub = v1::OcrService::NewStub(OwnChannel(service->target()));
-    for (int i = 0; i < 2 * f.fleet_workers; ++i) {
+    for (int i = 0; i < 2 * (workers > 0 ? workers : 2); ++i) {
       v1::ReadSignsResponse resp;
       Read(*stub, MakeRequest(frames[i % frames.size()], recognizer), &resp, 30'000);
     }
   }
+  result.warm_memory = service->ResidentMemory();
   std::vector<std::vector<CallRecord>> per_robot(robots);
   const auto start = Clock::now() + std::chrono::seconds(2);  // after all have connected
   const auto end = start + Seconds(duration_s);
@@ -403,7 +362,9 @@ FleetResult RunFleet(const BenchFlags& f, const std::vector<Frame>& frames, cons
   std::this_thread::sleep_until(start);
   const int64_t cpu0 = service->TotalCpuNs();
   for (std::thread& t : threads) t.join();
-  FleetResult result;
+  result.end_memory = service->ResidentMemory();
+  result.workers = workers;
+  result.service_flags = absl::StrJoin(extra_args, " ");
   result.phase = phase;
   result.robots = robots;
   result.duration_s = std::chrono::duration<double>(Clock::now() - start).count();
@@ -420,15 +381,19 @@ std::string SingleCoreTable(const std::vector<ConfigResult>& rows, const BenchFl
   std::ostringstream o;
   o << "| DB input | recognizer | frames | p50 ms | p90 ms | p99 ms | CPU ms/frame p50 | "
        "CPU ms/frame mean | exact (top line) | exact (any line) | boxes/frame | "
-       "lines/frame | errors | goals | load 1 min |\n"
+       "lines/frame | errors | goals | RSS start-up / after / peak MiB | load 1 min |\n"
        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | "
-       "--- |\n";
+       "--- | --- |\n";
   for (const ConfigResult& r : rows) {
     o << absl::StrFormat(
-        "| %s | %s | %d | %s | %s | %s | %s | %s | %.3f | %.3f | %.2f | %.2f | %d | %s | %.2f |\n",
+        "| %s | %s | %d | %s | %s | %s | %s | %s | %.3f | %.3f | %.2f | %.2f | %d | %s | %s | "
+        "%.2f |\n",
         r.size, r.recognizer, r.frames, Ms(r.p50), Ms(r.p90), Ms(r.p99), Ms(r.cpu_p50),
         Ms(r.cpu_mean), r.exact_top, r.exact_any, r.boxes, r.lines, r.errors,
-        r.MeetsGoals(f) ? "yes" : "no", r.load);
+        r.MeetsGoals(f) ? "yes" : "no",
+        absl::StrCat(MiB(r.start_memory.rss_kib), " / ", MiB(r.end_memory.rss_kib), " / ",
+                     MiB(r.end_memory.hwm_kib)),
+        r.load);
   }
   return o.str();
 }
@@ -438,9 +403,9 @@ std::string FleetTable(const std::vector<FleetResult>& rows, const BenchFlags& f
   o << "| phase | robots | offered req/s | calls | OK | RESOURCE_EXHAUSTED | DEADLINE_EXCEEDED | "
        "other errors | OK req/s | OK p50 / p90 / p99 ms | OK: server queue p50 / p99 ms | "
        "rejection p50 / p99 ms | sent > 100 ms late | exact (OK calls) | service CPU [cores] | "
-       "load 1 min |\n"
+       "RSS start-up / after / peak MiB | load 1 min |\n"
        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
-       "| --- |\n";
+       "| --- | --- |\n";
   for (const FleetResult& r : rows) {
     std::vector<double> ok_ms, queue_ms, rejected_ms;
     std::map<grpc::StatusCode, int> codes;
@@ -465,14 +430,33 @@ std::string FleetTable(const std::vector<FleetResult>& rows, const BenchFlags& f
     }
     o << absl::StrFormat(
         "| %s | %d | %.1f | %d | %d | %d | %d | %s | %.1f | %s / %s / %s | %s / %s | %s / %s | %d "
-        "| %s | %.2f | %.2f |\n",
+        "| %s | %.2f | %s | %.2f |\n",
         r.phase, r.robots, r.robots / f.period_s, r.calls.size(), ok, exhausted, deadline,
         other.empty() ? "0" : other, ok / r.duration_s, Ms(Percentile(ok_ms, 0.5)),
         Ms(Percentile(ok_ms, 0.9)), Ms(Percentile(ok_ms, 0.99)), Ms(Percentile(queue_ms, 0.5)),
         Ms(Percentile(queue_ms, 0.99)), Ms(Percentile(rejected_ms, 0.5)),
         Ms(Percentile(rejected_ms, 0.99)), late,
         ok > 0 ? absl::StrFormat("%.3f", static_cast<double>(exact) / ok) : "–", r.cpu_cores,
+        absl::StrCat(MiB(r.start_memory.rss_kib), " / ", MiB(r.end_memory.rss_kib), " / ",
+                     MiB(r.end_memory.hwm_kib)),
         r.load);
+  }
+  return o.str();
+}
+
+std::string MemoryTable(const std::vector<FleetResult>& rows) {
+  std::ostringstream o;
+  o << "| workers | service flags | calls | OK | RSS after start-up MiB | RSS after warm-up MiB | "
+       "RSS after burst MiB | peak RSS (VmHWM) MiB | load 1 min |\n"
+       "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const FleetResult& r : rows) {
+    int ok = 0;
+    for (const CallRecord& c : r.calls) ok += c.code == grpc::StatusCode::OK;
+    o << absl::StrFormat("| %s | %s | %d | %d | %s | %s | %s | %s | %.2f |\n",
+                         r.workers > 0 ? absl::StrCat(r.workers) : "default", r.service_flags,
+                         r.calls.size(), ok, MiB(r.start_memory.rss_kib),
+                         MiB(r.warm_memory.rss_kib), MiB(r.end_memory.rss_kib),
+                         MiB(r.end_memory.hwm_kib), r.load);
   }
   return o.str();
 }
@@ -487,12 +471,22 @@ int main(int argc, char** argv) {
   flags.AddString("service_binary", &f.service_binary, "signmap-ocr-service to spawn.");
   flags.AddString("model_dir", &f.model_dir, "Passed to the service (empty = its default).");
   flags.AddString("out", &f.out, "Also write the Markdown report here.");
-  flags.AddString("phases", &f.phases, "Comma-separated: a (one core), b (fleet), c (overload).");
+  flags.AddString("phases", &f.phases,
+                  "Comma-separated: a (one core), b (fleet), c (overload), m (memory).");
   flags.AddString("sizes", &f.sizes, "DB input sizes WxH for (a).");
   flags.AddString("recognizers", &f.recognizers, "Recognizers for (a).");
   flags.AddString("fleet_config", &f.fleet_config,
                   "WxH/recognizer for (b) and (c); empty = the pick from (a), else 480x352/"
                   "tesseract.");
+  flags.AddString("service_args", &f.service_args,
+                  "Extra service flags for every start, comma-separated (e.g. "
+                  "--db_second_look=false).");
+  flags.AddString("memory_workers", &f.memory_workers,
+                  "(m): --workers values, comma-separated; \"default\" passes none.");
+  flags.AddString("memory_second_look", &f.memory_second_look,
+                  "(m): --db_second_look values, comma-separated.");
+  flags.AddInt("memory_robots", &f.memory_robots, "(m): robots in each burst.");
+  flags.AddDouble("memory_duration_s", &f.memory_duration_s, "(m): length of each burst [s].");
   flags.AddInt("views_per_door", &f.views_per_door, "Viewpoints per hotel5 door (30 doors).");
   flags.AddInt("max_frames", &f.max_frames, "Cap on the frames rendered (0 = all).");
   flags.AddInt("warmup", &f.warmup, "Untimed calls per configuration in (a).");
@@ -521,7 +515,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) absl::StrAppend(&command, i ? " " : "", argv[i]);
 
   const double load_start = LoadAverage1();
-  const std::vector<Frame> frames = RenderFrames(f);
+  const std::vector<Frame> frames =
+      signmap::bench::RenderDoorAreaFrames(f.views_per_door, f.max_frames, f.jpeg_quality, f.seed);
   size_t jpeg_bytes = 0;
   for (const Frame& fr : frames) jpeg_bytes += fr.jpeg.size();
   std::ostringstream report;
@@ -559,11 +554,12 @@ int main(int argc, char** argv) {
   std::vector<FleetResult> fleet;
   if (absl::StrContains(f.phases, 'b')) {
     fleet.push_back(
-        RunFleet(f, frames, fleet_size, fleet_recognizer, f.robots, f.duration_s, "b fleet", dir));
+        RunFleet(f, frames, fleet_size, fleet_recognizer, f.robots, f.duration_s, "b fleet", dir,
+                 f.fleet_workers));
   }
   if (absl::StrContains(f.phases, 'c')) {
     fleet.push_back(RunFleet(f, frames, fleet_size, fleet_recognizer, f.overload_robots,
-                             f.overload_duration_s, "c overload", dir));
+                             f.overload_duration_s, "c overload", dir, f.fleet_workers));
   }
   if (!fleet.empty()) {
     report << "## (b, c) Fleet: " << fleet_size << " / " << fleet_recognizer
@@ -574,6 +570,25 @@ int main(int argc, char** argv) {
            << " ms, one call in flight. Goal (b): p99 < 1000 ms, no errors; (c): rejections "
               "are RESOURCE_EXHAUSTED, fast, not DEADLINE_EXCEEDED.\n\n"
            << FleetTable(fleet, f) << "\n";
+  }
+  if (absl::StrContains(f.phases, 'm')) {
+    std::vector<FleetResult> memory;
+    for (const absl::string_view w : absl::StrSplit(f.memory_workers, ',', absl::SkipEmpty())) {
+      for (const absl::string_view look :
+           absl::StrSplit(f.memory_second_look, ',', absl::SkipEmpty())) {
+        const int workers = w == "default" ? 0 : std::stoi(std::string(w));
+        memory.push_back(RunFleet(f, frames, fleet_size, fleet_recognizer, f.memory_robots,
+                                  f.memory_duration_s, "m memory", dir, workers,
+                                  {absl::StrCat("--db_second_look=", std::string(look))}));
+      }
+    }
+    report << "## (m) Memory: " << fleet_size << " / " << fleet_recognizer
+           << ", resident set of the service (/proc/<pid>/status)\n\nStart-up = when the port "
+              "file appears (every worker's engines loaded and warmed); warm-up = after 2 calls "
+              "per worker; burst = "
+           << f.memory_robots << " robots, one frame every " << f.period_s << " s each, for "
+           << f.memory_duration_s << " s. Service default --workers is the pool's (2).\n\n"
+           << MemoryTable(memory) << "\n";
   }
   std::cout << report.str();
   if (!f.out.empty()) std::ofstream(f.out) << report.str();

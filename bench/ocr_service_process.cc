@@ -101,4 +101,17 @@ int64_t ServiceProcess::TotalCpuNs() const {
   return ticks * (1'000'000'000LL / sysconf(_SC_CLK_TCK));
 }
 
+ServiceProcess::Memory ServiceProcess::ResidentMemory() const {
+  Memory m;
+  std::ifstream in(absl::StrCat("/proc/", pid_, "/status"));
+  for (std::string line; std::getline(in, line);) {
+    // "VmRSS:\t  123456 kB"
+    int64_t* field = line.rfind("VmRSS:", 0) == 0   ? &m.rss_kib
+                     : line.rfind("VmHWM:", 0) == 0 ? &m.hwm_kib
+                                                    : nullptr;
+    if (field != nullptr) *field = std::strtoll(line.c_str() + 6, nullptr, 10);
+  }
+  return m;
+}
+
 }  // namespace signmap::bench

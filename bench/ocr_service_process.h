@@ -47,6 +47,14 @@ class ServiceProcess {
   // /proc/<pid>/stat (clock-tick resolution, 10 ms): for whole runs.
   int64_t TotalCpuNs() const;
 
+  // Resident memory of the child [KiB] from /proc/<pid>/status: VmRSS now
+  // and VmHWM (the peak RSS since it started). -1 when unreadable.
+  struct Memory {
+    int64_t rss_kib = -1;
+    int64_t hwm_kib = -1;
+  };
+  Memory ResidentMemory() const;
+
  private:
   pid_t pid_ = -1;
   int port_ = 0;

@@ -14,11 +14,11 @@ signmap_cc_library(
   NAME ocr
   SRCS rectify.cc model_paths.cc db_detector.cc ppocr_recognizer.cc
        detector_util.cc morph_detector.cc mser_detector.cc patch_features.cc patch_lr_model.cc
-       patch_lr_detector.cc doorplate_detector.cc detector_registry.cc
+       patch_lr_detector.cc doorplate_detector.cc detector_registry.cc word_ink.cc
   HDRS text_types.h text_detector.h text_recognizer.h rectify.h model_paths.h db_detector.h
        ppocr_recognizer.h
        detector_util.h morph_detector.h mser_detector.h patch_features.h patch_lr_model.h
-       patch_lr_detector.h doorplate_detector.h detector_registry.h
+       patch_lr_detector.h doorplate_detector.h detector_registry.h word_ink.h
   DEPS signmap::common absl::status absl::statusor absl::strings absl::synchronization
        opencv_core opencv_imgproc opencv_dnn opencv_features2d
 )
@@ -46,6 +46,7 @@ signmap_cc_test(
 signmap_cc_test(
   NAME ocr_unit_test
   SRCS rectify_test.cc model_paths_test.cc db_postprocess_test.cc ctc_decode_test.cc
+       word_ink_test.cc
   DEPS signmap::ocr opencv_imgproc
   LABELS unit
 )
@@ -59,6 +60,17 @@ signmap_cc_test(
   DEPS signmap::ocr opencv_imgproc opencv_freetype
   LABELS models
   TIMEOUT 600
+)
+
+# The DB detector's second look on simulator door-area frames with ground
+# truth (far, blurred hotel5 plates; a frame without its plate). Needs the
+# models like ocr_dnn_test; the frames come from libs/eval/door_frames.h.
+signmap_cc_test(
+  NAME ocr_db_second_look_test
+  SRCS db_second_look_test.cc
+  DEPS signmap::ocr signmap::eval opencv_imgproc
+  LABELS models
+  TIMEOUT 300
 )
 
 # Per-call timings on one core: DB detection at several input sizes and
@@ -103,4 +115,16 @@ signmap_cc_test(
   DEPS signmap::ocr_tesseract signmap::ocr_pipeline opencv_imgproc opencv_freetype
   LABELS models
   ENV OMP_THREAD_LIMIT=1
+)
+
+# Word positions: PP-OCR's CTC steps and Tesseract's word boxes against the
+# true ink of rendered words, and word quads through OcrPipeline on rotated
+# lines and simulator doorplates (needs the models, like ocr_dnn_test).
+signmap_cc_test(
+  NAME ocr_word_positions_test
+  SRCS word_positions_test.cc word_positions_pipeline_test.cc ocr_test_util.cc
+  DEPS signmap::ocr_pipeline signmap::sim opencv_imgproc opencv_freetype
+  LABELS models
+  ENV OMP_THREAD_LIMIT=1
+  TIMEOUT 300
 )

@@ -143,6 +143,73 @@ TEST_F(CtcDecodeTest, DigitsOnlyTakesAWeakDigitOverALetter) {
   EXPECT_NEAR(r.confidence, (0.3f + 0.9f + 0.9f) / 3, 1e-5);
 }
 
+TEST_F(CtcDecodeTest, WordsKeepTheStepsTheyWereEmittedOnAndTheirOwnConfidence) {
+  Steps("R_o_o_m");       // steps 0..6
+  Step("", 0.75f, 0.2f);  // 7: the gap
+  Step("");               // 8
+  for (const char* d : {"5", "", "1", "", "2"}) Step(d, 0.6f);  // 9..13
+  Steps("__");
+  cv::Mat m(static_cast<int>(rows_.size()), static_cast<int>(charset_.symbols.size()), CV_32FC1);
+  for (size_t t = 0; t < rows_.size(); ++t) {
+    for (size_t c = 0; c < rows_[t].size(); ++c) m.at<float>(t, c) = rows_[t][c];
+  }
+  auto r = CtcGreedyDecodeWords(m, charset_, {}, /*digits_only=*/false);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->text.text, "Room 512");
+  ASSERT_EQ(r->words.size(), 2u);
+  EXPECT_EQ(r->words[0].text, "Room");
+  EXPECT_EQ(r->words[0].first_step, 0);
+  EXPECT_EQ(r->words[0].last_step, 6);
+  EXPECT_NEAR(r->words[0].confidence, 0.9f, 1e-5);
+  EXPECT_EQ(r->words[1].text, "512");
+  EXPECT_EQ(r->words[1].first_step, 9);
+  EXPECT_EQ(r->words[1].last_step, 13);
+  EXPECT_NEAR(r->words[1].confidence, 0.6f, 1e-5);
+  EXPECT_NEAR(r->text.confidence, (4 * 0.9f + 3 * 0.6f) / 7, 1e-5);
+  // The plain decode reads the same text.
+  EXPECT_EQ(Decode().text, "Room 512");
+
+  // Digits only: one word over the digits' steps.
+  auto digits = CtcGreedyDecodeWords(m, charset_, {}, /*digits_only=*/true);
+  ASSERT_TRUE(digits.ok());
+  EXPECT_EQ(digits->text.text, "512");
+  ASSERT_EQ(digits->words.size(), 1u);
+  EXPECT_EQ(digits->words[0].text, "512");
+  EXPECT_EQ(digits->words[0].first_step, 9);
+  EXPECT_EQ(digits->words[0].last_step, 13);
+}
+
+TEST_F(CtcDecodeTest, RunsExtendAWordToTheirLastStep) {
+  Steps("__RRR_oo_m__");
+  cv::Mat m(static_cast<int>(rows_.size()), static_cast<int>(charset_.symbols.size()), CV_32FC1);
+  for (size_t t = 0; t < rows_.size(); ++t) {
+    for (size_t c = 0; c < rows_[t].size(); ++c) m.at<float>(t, c) = rows_[t][c];
+  }
+  auto r = CtcGreedyDecodeWords(m, charset_, {}, false);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(r->words.size(), 1u);
+  EXPECT_EQ(r->words[0].text, "Rom");
+  EXPECT_EQ(r->words[0].first_step, 2);
+  EXPECT_EQ(r->words[0].last_step, 9);
+}
+
+TEST(StepSpanToCropPxTest, UndoesTheResizeAndClampsThePadding) {
+  // A 100 px wide crop resized to 200 px on a 320 px canvas with 40 steps
+  // (8 canvas px each).
+  const PpocrRecognizer::CanvasLayout layout{100, 200, 320};
+  float x0 = -1, x1 = -1;
+  StepSpanToCropPx(2, 4, 40, layout, &x0, &x1);  // canvas [16, 40)
+  EXPECT_FLOAT_EQ(x0, 8.0f);
+  EXPECT_FLOAT_EQ(x1, 20.0f);
+  StepSpanToCropPx(20, 39, 40, layout, &x0, &x1);  // canvas [160, 320): the padding clamps
+  EXPECT_FLOAT_EQ(x0, 80.0f);
+  EXPECT_FLOAT_EQ(x1, 100.0f);
+  // A crop squeezed into the widest network: 1000 px -> 640 px canvas.
+  StepSpanToCropPx(0, 79, 80, {1000, 640, 640}, &x0, &x1);
+  EXPECT_FLOAT_EQ(x0, 0.0f);
+  EXPECT_FLOAT_EQ(x1, 1000.0f);
+}
+
 TEST_F(CtcDecodeTest, EmptyAndBadShapes) {
   Steps("____");
   const RecognizedText r = Decode();

@@ -113,6 +113,12 @@ absl::Status DbSecondLookOptions::Validate() const {
   if (!(small_text_map_px >= 0.0f) || !std::isfinite(small_text_map_px)) {
     return bad("small_text_map_px", "must be >= 0");
   }
+  if (!(plate_min_text_width_fraction >= 0.0f && plate_min_text_width_fraction <= 1.0f)) {
+    return bad("plate_min_text_width_fraction", "must be in [0, 1]");
+  }
+  for (const double c : plate_adaptive_c) {
+    if (!std::isfinite(c)) return bad("plate_adaptive_c", "must be finite");
+  }
   if (plate_cues) {
     if (absl::Status s = doorplate.Validate(); !s.ok()) {
       return bad("doorplate:", s.message());
@@ -145,10 +151,20 @@ std::vector<cv::Rect> SecondLookWindows(const std::vector<SecondLookCue>& cues,
     const cv::Rect2f& cue = c.box_px;
     if (cue.width <= 0 || cue.height <= 0) continue;
     bool covered = false;
+    float text_x0 = std::numeric_limits<float>::max(), text_x1 = -text_x0;
     for (const TextRegion& r : found) {
       if (c.refines_found) break;
-      const cv::Point2f c = 0.25f * (r.quad_px[0] + r.quad_px[1] + r.quad_px[2] + r.quad_px[3]);
-      covered |= cue.contains(c);
+      const cv::Point2f centre = 0.25f * (r.quad_px[0] + r.quad_px[1] + r.quad_px[2] + r.quad_px[3]);
+      if (!cue.contains(centre)) continue;
+      covered = true;
+      for (const cv::Point2f& p : r.quad_px) {
+        text_x0 = std::min(text_x0, p.x);
+        text_x1 = std::max(text_x1, p.x);
+      }
+    }
+    if (covered && c.min_text_width_fraction > 0.0f &&
+        text_x1 - text_x0 < c.min_text_width_fraction * cue.width) {
+      covered = false;  // text cut short inside a plate: look again
     }
     if (covered) continue;
     const float w = std::max<float>(cue.width * options.window_scale, options.min_window_width_px);
@@ -225,13 +241,13 @@ absl::StatusOr<std::vector<TextRegion>> DbPostProcess(const cv::Mat& probability
 }
 
 DbDetector::DbDetector(cv::dnn::Net net, cv::dnn::Net second_net,
-                       std::unique_ptr<DoorplateDetector> doorplate,
+                       std::vector<std::unique_ptr<DoorplateDetector>> doorplates,
                        const DbDetectorOptions& options, cv::Size input_size,
                        cv::Size second_size)
     : options_(options),
       input_size_(input_size),
       second_size_(second_size),
-      doorplate_(std::move(doorplate)),
+      doorplates_(std::move(doorplates)),
       net_(std::move(net)),
       second_net_(std::move(second_net)) {}
 
@@ -268,18 +284,25 @@ absl::StatusOr<std::unique_ptr<DbDetector>> DbDetector::Create(const std::string
   // at one input size gives empty output at another.
   cv::dnn::Net second_net;
   cv::Size second_size;
-  std::unique_ptr<DoorplateDetector> doorplate;
+  std::vector<std::unique_ptr<DoorplateDetector>> doorplates;
   const DbSecondLookOptions& look = options.second_look;
   if (look.enabled && look.max_windows > 0) {
     second_size = cv::Size(RoundToMultipleOf32(look.input_width_px),
                            RoundToMultipleOf32(look.input_height_px));
     ASSIGN_OR_RETURN(second_net, LoadNet(model_path));
     if (look.plate_cues) {
-      ASSIGN_OR_RETURN(doorplate, DoorplateDetector::Create(look.doorplate));
+      std::vector<double> constants = look.plate_adaptive_c;
+      if (constants.empty()) constants.push_back(look.doorplate.adaptive_c);
+      for (const double c : constants) {
+        DoorplateDetectorOptions o = look.doorplate;
+        o.adaptive_c = c;
+        ASSIGN_OR_RETURN(std::unique_ptr<DoorplateDetector> d, DoorplateDetector::Create(o));
+        doorplates.push_back(std::move(d));
+      }
     }
   }
   std::unique_ptr<DbDetector> detector(new DbDetector(std::move(net), std::move(second_net),
-                                                      std::move(doorplate), options, input_size,
+                                                      std::move(doorplates), options, input_size,
                                                       second_size));
   if (options.warm_up) {
     for (const bool second : {false, true}) {
@@ -354,10 +377,23 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
                                     std::vector<TextRegion>* found) const {
   const DbSecondLookOptions& look = options_.second_look;
   std::vector<SecondLookCue> cues;
-  if (doorplate_ != nullptr) {
+  // Plate cues of every doorplate filter run; a plate found by an earlier
+  // run again (overlap > 0.8 of the smaller box) is not repeated.
+  size_t plate_cues_end = 0;
+  for (const std::unique_ptr<DoorplateDetector>& doorplate : doorplates_) {
     // A frame the filter cannot take (sides under 16 px) has no plate cues.
-    if (absl::StatusOr<std::vector<TextRegion>> plates = doorplate_->Detect(frame); plates.ok()) {
-      for (const TextRegion& p : *plates) cues.push_back({BoundingBox(p), false});
+    absl::StatusOr<std::vector<TextRegion>> plates = doorplate->Detect(frame);
+    if (!plates.ok()) break;
+    for (const TextRegion& p : *plates) {
+      const cv::Rect2f box = BoundingBox(p);
+      bool repeated = false;
+      for (size_t k = 0; k < plate_cues_end; ++k) {
+        const cv::Rect2f& other = cues[k].box_px;
+        repeated |= (other & box).area() > 0.8f * std::min(other.area(), box.area());
+      }
+      if (repeated) continue;
+      cues.push_back({box, false, look.plate_min_text_width_fraction});
+      plate_cues_end = cues.size();
     }
   }
   // Small first-pass boxes [index into *found].
@@ -399,13 +435,18 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
     for (TextRegion& r : regions) {
       for (cv::Point2f& p : r.quad_px) p += cv::Point2f(window.x, window.y);
       // A line the first pass found already is not added twice, unless the
-      // first-pass box was small text (then the closer look replaces it).
+      // first-pass box was small text or the closer look sees more of the
+      // line (at least kLongerLine times as wide, holding the first-pass
+      // box): then the closer look replaces it.
+      constexpr float kLongerLine = 1.25f;
       const cv::Rect2f box = BoundingBox(r);
       bool duplicate = false;
       for (size_t i = 0; i < found->size(); ++i) {
         const cv::Rect2f fb = BoundingBox((*found)[i]);
-        if ((fb & box).area() <= 0.5f * std::min(fb.area(), box.area())) continue;
-        if (std::find(small.begin(), small.end(), i) != small.end()) {
+        const float overlap = (fb & box).area();
+        if (overlap <= 0.5f * std::min(fb.area(), box.area())) continue;
+        const bool longer = box.width >= kLongerLine * fb.width && overlap >= 0.8f * fb.area();
+        if (longer || std::find(small.begin(), small.end(), i) != small.end()) {
           replaced[i] = true;
         } else {
           duplicate = true;

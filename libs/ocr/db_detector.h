@@ -77,14 +77,26 @@ struct DbSecondLookOptions {
   // Cue sources.
   bool plate_cues = true;  // doorplate candidates (colour range: `doorplate`)
   // Looser than DoorplateDetector's defaults (a false cue costs one small
-  // inference at most): lighter borders (Y up to 160) and a weaker adaptive
-  // threshold (2) find plates on dim, noisy frames too.
+  // inference at most): lighter borders (Y up to 160) find plates on dim,
+  // noisy frames too. Its adaptive_c is replaced by each plate_adaptive_c.
   DoorplateDetectorOptions doorplate = [] {
     DoorplateDetectorOptions o;
     o.y_max = 160;
     o.adaptive_c = 2.0;
     return o;
   }();
+  // The doorplate filter runs once per adaptive constant here (each ~2 ms
+  // at 640x480), replacing doorplate.adaptive_c, and the candidates of all
+  // runs are cues: a weak constant (2) keeps thin, low-contrast borders of
+  // dim frames, a stronger one (5) keeps the border of a blurred plate from
+  // merging with its text and the wall noise (then the contour is no
+  // quadrilateral). Empty = doorplate.adaptive_c alone.
+  std::vector<double> plate_adaptive_c = {2.0, 5.0};
+  // A plate cue that holds first-pass text is still looked at when that
+  // text spans less than this fraction of the plate's width (DB cuts a
+  // blurred number short: "51" of "515"); the second-look boxes then
+  // replace the first-pass boxes inside the plate. 0 disables.
+  float plate_min_text_width_fraction = 0.65f;  // [0, 1]
   bool weak_cues = true;  // weak first-pass evidence
   float weak_binary_threshold = 0.1f;  // (0, 1), below the first pass's
   float weak_min_score = 0.3f;         // [0, 1]
@@ -137,12 +149,17 @@ struct SecondLookCue {
   cv::Rect2f box_px;
   // The cue is a small first-pass box itself: it is not "covered" by it.
   bool refines_found = false;
+  // The cue is a plate: it is covered only when the found text inside it
+  // spans at least min_text_width_fraction of its width (0: any text).
+  float min_text_width_fraction = 0.0f;
 };
 
 // The second-look windows of a frame (see DbSecondLookOptions), in frame
 // pixels: a cue that contains the centre of a `found` region is skipped
-// (unless it refines_found); overlapping windows are merged; at most
-// options.max_windows, in cue order.
+// (unless it refines_found, or the found regions whose centres it contains
+// span less than its min_text_width_fraction of its width: horizontal
+// extent of their union over the cue's width); overlapping windows are
+// merged; at most options.max_windows, in cue order.
 //   cues: most important first.
 std::vector<cv::Rect> SecondLookWindows(const std::vector<SecondLookCue>& cues,
                                         const std::vector<TextRegion>& found,
@@ -169,7 +186,8 @@ class DbDetector final : public TextDetector {
 
  private:
   DbDetector(cv::dnn::Net net, cv::dnn::Net second_net,
-             std::unique_ptr<DoorplateDetector> doorplate, const DbDetectorOptions& options,
+             std::vector<std::unique_ptr<DoorplateDetector>> doorplates,
+             const DbDetectorOptions& options,
              cv::Size input_size, cv::Size second_size);
 
   // Runs the first-pass net (or the second look's) on an image already
@@ -193,7 +211,8 @@ class DbDetector final : public TextDetector {
   const DbDetectorOptions options_;
   const cv::Size input_size_;
   const cv::Size second_size_;
-  const std::unique_ptr<DoorplateDetector> doorplate_;  // null without plate cues
+  // One per DbSecondLookOptions::plate_adaptive_c (empty without plate cues).
+  const std::vector<std::unique_ptr<DoorplateDetector>> doorplates_;
   mutable absl::Mutex mutex_;
   mutable cv::dnn::Net net_ ABSL_GUARDED_BY(mutex_);
   mutable cv::dnn::Net second_net_ ABSL_GUARDED_BY(mutex_);  // a net per input size

@@ -153,5 +153,33 @@ TEST(DbPostProcessTest, SecondLookWindowsSkipFoundTextAndGrowSmallCues) {
   EXPECT_TRUE(SecondLookWindows({{cv::Rect2f(300, 200, 40, 30)}}, {}, frame, o).empty());
 }
 
+TEST(DbPostProcessTest, SecondLookWindowsLookAgainAtTextCutShortInAPlate) {
+  DbSecondLookOptions o;
+  const cv::Size frame(640, 480);
+  // A 70 px wide plate cue at (232, 190) that needs its text to span 65 %.
+  const SecondLookCue plate{cv::Rect2f(232, 190, 70, 56), false, 0.65f};
+  // A first-pass box 37 px wide inside it (DB read "51" of "515"): the text
+  // spans 53 % of the plate, so the plate is looked at again.
+  const std::vector<TextRegion> short_text = {Box(243, 207, 37, 19)};
+  EXPECT_EQ(SecondLookWindows({plate}, short_text, frame, o).size(), 1u);
+  // A 52 px box (74 %) covers it; so do two boxes spanning 50 px together.
+  EXPECT_TRUE(SecondLookWindows({plate}, {Box(240, 207, 52, 19)}, frame, o).empty());
+  EXPECT_TRUE(
+      SecondLookWindows({plate}, {Box(240, 200, 20, 14), Box(262, 220, 28, 14)}, frame, o).empty());
+  // Without the width condition any text inside covers the plate.
+  const SecondLookCue any_text{plate.box_px, false, 0.0f};
+  EXPECT_TRUE(SecondLookWindows({any_text}, short_text, frame, o).empty());
+}
+
+TEST(DbPostProcessTest, SecondLookPlateOptionsValidate) {
+  DbDetectorOptions o;
+  o.second_look.plate_min_text_width_fraction = 1.5f;
+  EXPECT_NE(o.Validate().message().find("second_look.plate_min_text_width_fraction"),
+            std::string::npos);
+  o = {};
+  o.second_look.plate_adaptive_c = {2.0, std::nan("")};
+  EXPECT_NE(o.Validate().message().find("second_look.plate_adaptive_c"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace signmap::ocr

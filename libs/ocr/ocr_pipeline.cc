@@ -165,32 +165,43 @@ absl::StatusOr<Line> OcrPipeline::ReadLine(const cv::Mat& bgr, const Quad& quad,
   if (!crop.ok()) return crop.status();
   absl::StatusOr<RecognizedText> read = ReadCrop(*crop, recognizer, digits_only);
   if (!read.ok()) return read.status();
+  RectifyOptions read_rectify = options_.rectify;  // the crop geometry of `read`
   const auto uncertain = [this](const RecognizedText& r) {
     return r.text.empty() || r.confidence < options_.reread_below_confidence;
   };
   if (uncertain(*read) && options_.reread_below_confidence > 0.0f &&
       (digits_only || !options_.reread_digits_only)) {
     // Alternative crops of the same quad; the most confident read wins.
-    std::vector<cv::Mat> alternatives;
-    if (options_.reread_contrast_stretch) alternatives.push_back(StretchContrast(*crop));
+    // Each with the rectification it was cut with (the contrast-stretched
+    // crop has the first crop's geometry).
+    std::vector<std::pair<cv::Mat, RectifyOptions>> alternatives;
+    if (options_.reread_contrast_stretch) {
+      alternatives.emplace_back(StretchContrast(*crop), options_.rectify);
+    }
     for (float margin : options_.reread_margin_ratios) {
       if (margin == options_.rectify.margin_ratio) continue;
       RectifyOptions r = options_.rectify;
       r.margin_ratio = margin;
-      if (auto alt = RectifyQuad(bgr, quad, r); alt.ok()) alternatives.push_back(std::move(*alt));
+      if (auto alt = RectifyQuad(bgr, quad, r); alt.ok()) alternatives.emplace_back(*alt, r);
     }
-    for (const cv::Mat& alt : alternatives) {
+    for (const auto& [alt, alt_rectify] : alternatives) {
       absl::StatusOr<RecognizedText> again = ReadCrop(alt, recognizer, digits_only);
       if (!again.ok()) return again.status();
       if (!again->text.empty() && (read->text.empty() || again->confidence > read->confidence)) {
         read = std::move(again);
+        read_rectify = alt_rectify;
       }
       if (!uncertain(*read)) break;
     }
   }
-  line.text = std::move(read->text);
   line.confidence = std::clamp(read->confidence, 0.0f, 1.0f);
-  line.words = SplitWords(line.text, quad, line.confidence);
+  if (absl::StatusOr<RectifyGeometry> geometry = ComputeRectifyGeometry(quad, read_rectify);
+      geometry.ok()) {
+    line.words = WordsFromPositions(*read, *geometry);
+  }
+  line.text = std::move(read->text);
+  // No positions from the engine (or none that fit the text): estimate.
+  if (line.words.empty()) line.words = SplitWords(line.text, quad, line.confidence);
   return line;
 }
 
@@ -311,6 +322,33 @@ absl::StatusOr<RecognizeResult> OcrPipeline::RecognizeRegions(const cv::Mat& bgr
   result.timings.recognize_ms = MsSince(t0);
   result.timings.total_ms = result.timings.recognize_ms;
   return result;
+}
+
+std::vector<Word> WordsFromPositions(const RecognizedText& read, const RectifyGeometry& geometry) {
+  std::vector<Word> words;
+  std::vector<std::string> texts;
+  for (const RecognizedWord& w : read.words) texts.push_back(w.text);
+  if (read.words.empty() || absl::StrJoin(texts, " ") != read.text) return words;
+  const cv::Matx33d crop_to_image = geometry.image_to_crop.inv();
+  const auto to_image = [&](float x, float y) {
+    const cv::Vec3d p = crop_to_image * cv::Vec3d(x, y, 1.0);
+    return cv::Point2f(static_cast<float>(p[0] / p[2]), static_cast<float>(p[1] / p[2]));
+  };
+  const cv::Rect2f& r = geometry.text_rect;
+  const float top = r.y, bottom = r.y + r.height;
+  for (const RecognizedWord& w : read.words) {
+    // Ink in the quiet zone (a tight quad) belongs to the quad's end.
+    const float x0 = std::clamp(w.x_begin_px, r.x, r.x + r.width);
+    const float x1 = std::clamp(w.x_end_px, r.x, r.x + r.width);
+    if (!(x1 > x0) || w.text.empty()) return {};  // unusable: let the caller estimate
+    Word word;
+    word.text = w.text;
+    word.quad_px = {to_image(x0, top), to_image(x1, top), to_image(x1, bottom),
+                    to_image(x0, bottom)};
+    word.confidence = std::clamp(w.confidence, 0.0f, 1.0f);
+    words.push_back(std::move(word));
+  }
+  return words;
 }
 
 std::vector<Word> SplitWords(const std::string& text, const Quad& q, float confidence) {

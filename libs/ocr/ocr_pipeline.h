@@ -56,9 +56,16 @@ struct ReadOptions {
 };
 
 struct Word {
-  std::string text;          // UTF-8, no spaces
-  Quad quad_px;              // approximate: the line quad cut in proportion to characters
-  float confidence = 0.0f;   // [0, 1]; the line's confidence
+  std::string text;  // UTF-8, no spaces
+  // The part of the line quad the word occupies [px], full line height: from
+  // where the recognizer saw its first character begin to where it saw its
+  // last one end (WordsFromPositions). Only when the recognizer gives no
+  // positions: the line quad cut in proportion to characters (SplitWords).
+  Quad quad_px;
+  // [0, 1]: the word's own confidence from the recognizer (PP-OCR: mean of
+  // its characters' probabilities; Tesseract: its word confidence); the
+  // line's confidence for the proportional fallback.
+  float confidence = 0.0f;
 };
 
 struct Line {
@@ -202,7 +209,18 @@ class OcrPipeline {
 // Groups lines into blocks (see PipelineOptions::block_gap_ratio).
 std::vector<Block> GroupIntoBlocks(std::vector<Line> lines, float block_gap_ratio);
 
-// Splits `line.text` at spaces into words with proportional sub-quads.
+// The words of `read` (RecognizedText::words, crop pixels) as sub-quads of
+// `quad_px`: each word's x-range in the crop, clamped to the quad's part of
+// it (geometry.text_rect), is mapped back through the rectification to the
+// quad's top and bottom edges. Empty when `read` has no word positions or
+// they do not make up read.text.
+//   geometry: ComputeRectifyGeometry of the crop `read` came from.
+std::vector<Word> WordsFromPositions(const RecognizedText& read, const RectifyGeometry& geometry);
+
+// Fallback for engines that give no word positions: splits `text` at
+// spaces into words with sub-quads cut in proportion to their character
+// counts (a rough estimate: "iii" gets as much room as "WWW"), each with
+// the line's `confidence`.
 std::vector<Word> SplitWords(const std::string& text, const Quad& quad_px, float confidence);
 
 }  // namespace signmap::ocr

@@ -7,6 +7,7 @@
 #include "libs/ocr/fake_engines.h"
 #include "libs/ocr/rectify.h"
 #include <opencv2/imgproc.hpp>
+#include <cmath>
 
 namespace signmap::ocr {
 namespace {
@@ -47,6 +48,77 @@ TEST(OcrPipelineTest, ReadSignsGroupsLinesIntoBlocks) {
   EXPECT_EQ(result->recognizer_engine, "fake_recognizer");
   EXPECT_EQ(counters.recognize_calls.load(), 3);
   EXPECT_GE(result->timings.total_ms, result->timings.detect_ms);
+}
+
+// Reads "Room 7" with word positions at fixed fractions of the crop's
+// text part (crop = the quad plus the pipeline's 0.15 x height margin).
+class PositionRecognizer final : public TextRecognizer {
+ public:
+  absl::StatusOr<RecognizedText> Recognize(const cv::Mat& crop,
+                                           const RecognizeOptions& options) const override {
+    const float m = std::round(0.15f * 20.0f);  // margin of a 20 px high quad [px]
+    const float w = crop.cols - 2 * m;
+    RecognizedText r{"Room 7", 0.8f};
+    r.words = {{"Room", m + 0.0f * w, m + 0.5f * w, 0.95f},
+               {"7", m + 0.9f * w, m + 1.2f * w, 0.65f}};  // runs into the margin
+    return r;
+  }
+  std::string_view name() const override { return "positions"; }
+};
+
+TEST(OcrPipelineTest, WordQuadsComeFromTheRecognizersPositions) {
+  OcrEngines engines;
+  engines.detectors["fake"] =
+      std::make_unique<testing::FakeDetector>(std::vector<TextRegion>{}, 0, nullptr);
+  engines.recognizers["positions"] = std::make_unique<PositionRecognizer>();
+  PipelineOptions options;
+  options.default_detector = "fake";
+  options.default_recognizer = "positions";
+  options.reread_below_confidence = 0.0f;
+  auto pipeline = OcrPipeline::Create(std::move(engines), options);
+  ASSERT_TRUE(pipeline.ok()) << pipeline.status();
+  // A 100 x 20 px line at (40, 40).
+  auto result = (*pipeline)->RecognizeRegions(kFrame, {RectQuad(40, 40, 100, 20)}, {});
+  ASSERT_TRUE(result.ok()) << result.status();
+  const Line& line = result->lines.at(0);
+  ASSERT_EQ(line.words.size(), 2u);
+  EXPECT_EQ(line.words[0].text, "Room");
+  // The proportional split would end "Room" at 40 + 100 * 4 / 6 = 106.7.
+  EXPECT_NEAR(line.words[0].quad_px[0].x, 40.0f, 0.1);
+  EXPECT_NEAR(line.words[0].quad_px[1].x, 90.0f, 0.1);
+  EXPECT_NEAR(line.words[0].quad_px[0].y, 40.0f, 0.1);
+  EXPECT_NEAR(line.words[0].quad_px[3].y, 60.0f, 0.1);
+  EXPECT_FLOAT_EQ(line.words[0].confidence, 0.95f);
+  EXPECT_NEAR(line.words[1].quad_px[0].x, 130.0f, 0.1);
+  EXPECT_NEAR(line.words[1].quad_px[1].x, 140.0f, 0.1);  // clamped to the quad's end
+  EXPECT_FLOAT_EQ(line.words[1].confidence, 0.65f);
+  EXPECT_FLOAT_EQ(line.confidence, 0.8f);
+}
+
+TEST(OcrPipelineTest, WordsFromPositionsFollowsARotatedQuadAndRejectsMismatches) {
+  // A 100 x 20 quad rotated by 90 degrees: text running down the image.
+  const Quad quad = {cv::Point2f(60, 10), cv::Point2f(60, 110), cv::Point2f(40, 110),
+                     cv::Point2f(40, 10)};
+  RectifyOptions rectify;
+  rectify.margin_ratio = 0.5f;  // 10 px
+  auto geometry = ComputeRectifyGeometry(quad, rectify);
+  ASSERT_TRUE(geometry.ok()) << geometry.status();
+  EXPECT_EQ(geometry->crop_size, cv::Size(120, 40));
+  RecognizedText read{"ab cd", 0.7f};
+  read.words = {{"ab", 10, 30, 0.9f}, {"cd", 90, 110, 0.5f}};
+  const std::vector<Word> words = WordsFromPositions(read, *geometry);
+  ASSERT_EQ(words.size(), 2u);
+  EXPECT_NEAR(words[0].quad_px[0].x, 60.0f, 1e-3);  // top-left on the quad's top edge
+  EXPECT_NEAR(words[0].quad_px[0].y, 10.0f, 1e-3);
+  EXPECT_NEAR(words[0].quad_px[1].y, 30.0f, 1e-3);
+  EXPECT_NEAR(words[0].quad_px[3].x, 40.0f, 1e-3);  // bottom edge
+  EXPECT_NEAR(words[1].quad_px[0].y, 90.0f, 1e-3);
+  EXPECT_NEAR(words[1].quad_px[1].y, 110.0f, 1e-3);
+  // Positions that do not spell the text, or none: no words (the caller
+  // falls back to SplitWords).
+  read.text = "ab cde";
+  EXPECT_TRUE(WordsFromPositions(read, *geometry).empty());
+  EXPECT_TRUE(WordsFromPositions(RecognizedText{"ab cd", 0.7f}, *geometry).empty());
 }
 
 TEST(OcrPipelineTest, RoiOffsetsRegionsToFullImagePixels) {

@@ -12,6 +12,7 @@
 #include "libs/common/status_macros.h"
 #include "libs/ocr/model_paths.h"
 #include "libs/ocr/rectify.h"
+#include "libs/ocr/word_ink.h"
 
 namespace signmap::ocr {
 namespace {
@@ -155,9 +156,10 @@ bool HasAsciiDigit(const std::string& s) {
 
 }  // namespace
 
-absl::StatusOr<RecognizedText> CtcGreedyDecode(const cv::Mat& probabilities,
-                                               const CtcCharset& charset,
-                                               const CtcDecodeOptions& options, bool digits_only) {
+absl::StatusOr<CtcDecoded> CtcGreedyDecodeWords(const cv::Mat& probabilities,
+                                                const CtcCharset& charset,
+                                                const CtcDecodeOptions& options,
+                                                bool digits_only) {
   RETURN_IF_ERROR(options.Validate());
   const int num_classes = static_cast<int>(charset.symbols.size());
   if (probabilities.type() != CV_32FC1 || probabilities.dims != 2 ||
@@ -168,48 +170,84 @@ absl::StatusOr<RecognizedText> CtcGreedyDecode(const cv::Mat& probabilities,
   const std::vector<Emitted> symbols =
       GreedyPass(probabilities, charset, options, /*digits=*/false, 0, probabilities.rows);
 
-  std::string text;
-  std::vector<float> probs;
-  if (!digits_only) {
-    for (const Emitted& e : symbols) {
-      text += e.text;
-      if (e.probability >= 0.0f) probs.push_back(e.probability);
+  CtcDecoded decoded;
+  std::vector<float> probs;  // every emitted symbol's, for the line confidence
+  // Appends the symbols [first, last] of one pass as a word (or, digits-only,
+  // to the single word), keeping their steps and probabilities.
+  const auto add_word = [&](const std::vector<Emitted>& pass, size_t first, size_t last,
+                            std::string text, CtcWord* into) {
+    if (into == nullptr) {
+      decoded.words.emplace_back();
+      into = &decoded.words.back();
+      into->first_step = pass[first].first_step;
     }
-    if (options.fix_zero_o_confusion) FixZeroOConfusion(text);
-  } else {
-    // Word by word: a word that reads as letters only ("Room", also "R0om"
-    // after the 0/o fix) is dropped; a word with a digit ("512", "S12",
-    // "5l2") is decoded again over its steps with the argmax restricted to
-    // the digits, which turns the letter confusions into digits.
-    size_t i = 0;
-    while (i < symbols.size()) {
-      if (symbols[i].is_space()) {
-        ++i;
-        continue;
-      }
-      size_t j = i;
-      std::string word;
-      while (j < symbols.size() && !symbols[j].is_space()) word += symbols[j++].text;
-      if (options.fix_zero_o_confusion) FixZeroOConfusion(word);
-      if (HasAsciiDigit(word)) {
-        for (const Emitted& d : GreedyPass(probabilities, charset, options, /*digits=*/true,
-                                           symbols[i].first_step, symbols[j - 1].last_step + 1)) {
-          text += d.text;
-          probs.push_back(d.probability);
-        }
-      }
-      i = j;
+    into->text += text;
+    into->last_step = pass[last].last_step;
+    for (size_t k = first; k <= last; ++k) {
+      if (pass[k].probability >= 0.0f) probs.push_back(pass[k].probability);
     }
+  };
+  std::vector<std::vector<float>> word_probs;  // per decoded.words entry
+  size_t i = 0;
+  while (i < symbols.size()) {
+    if (symbols[i].is_space()) {
+      // A space read from the space class counts toward the line's
+      // confidence (one inferred from a blank step has probability -1).
+      if (!digits_only && symbols[i].probability >= 0.0f) probs.push_back(symbols[i].probability);
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    std::string word;
+    while (j < symbols.size() && !symbols[j].is_space()) word += symbols[j++].text;
+    // Same result as fixing the whole line: the fix never looks across a
+    // space.
+    if (options.fix_zero_o_confusion) FixZeroOConfusion(word);
+    const size_t before = probs.size();
+    if (!digits_only) {
+      add_word(symbols, i, j - 1, std::move(word), nullptr);
+      word_probs.emplace_back(probs.begin() + before, probs.end());
+    } else if (HasAsciiDigit(word)) {
+      // Digits only: a word that reads as letters only ("Room", also "R0om"
+      // after the 0/o fix) is dropped; a word with a digit ("512", "S12",
+      // "5l2") is decoded again over its steps with the argmax restricted
+      // to the digits, which turns the letter confusions into digits. The
+      // digits of every such word form one word (the text has no spaces).
+      const std::vector<Emitted> digits =
+          GreedyPass(probabilities, charset, options, /*digits=*/true, symbols[i].first_step,
+                     symbols[j - 1].last_step + 1);
+      if (!digits.empty()) {
+        std::string text;
+        for (const Emitted& d : digits) text += d.text;
+        CtcWord* into = decoded.words.empty() ? nullptr : &decoded.words.back();
+        add_word(digits, 0, digits.size() - 1, std::move(text), into);
+        if (word_probs.empty()) word_probs.emplace_back();
+        word_probs.back().insert(word_probs.back().end(), probs.begin() + before, probs.end());
+      }
+    }
+    i = j;
   }
 
-  RecognizedText result;
-  result.text = std::move(text);
-  if (!result.text.empty() && !probs.empty()) {
+  const auto mean = [](const std::vector<float>& v) {
     double sum = 0.0;
-    for (float p : probs) sum += p;
-    result.confidence = std::clamp(static_cast<float>(sum / probs.size()), 0.0f, 1.0f);
+    for (float p : v) sum += p;
+    return v.empty() ? 0.0f : std::clamp(static_cast<float>(sum / v.size()), 0.0f, 1.0f);
+  };
+  for (size_t w = 0; w < decoded.words.size(); ++w) {
+    decoded.words[w].confidence = mean(word_probs[w]);
+    if (!decoded.text.text.empty() && !digits_only) decoded.text.text += ' ';
+    decoded.text.text += decoded.words[w].text;
   }
-  return result;
+  if (!decoded.text.text.empty()) decoded.text.confidence = mean(probs);
+  return decoded;
+}
+
+absl::StatusOr<RecognizedText> CtcGreedyDecode(const cv::Mat& probabilities,
+                                               const CtcCharset& charset,
+                                               const CtcDecodeOptions& options, bool digits_only) {
+  ASSIGN_OR_RETURN(CtcDecoded decoded,
+                   CtcGreedyDecodeWords(probabilities, charset, options, digits_only));
+  return std::move(decoded.text);
 }
 
 absl::Status PpocrRecognizerOptions::Validate() const {
@@ -303,6 +341,11 @@ absl::StatusOr<cv::Mat> PpocrRecognizer::RunNet(const WidthNet& net,
 }
 
 absl::StatusOr<cv::Mat> PpocrRecognizer::ClassProbabilities(const cv::Mat& line_crop_bgr) const {
+  return ClassProbabilities(line_crop_bgr, nullptr);
+}
+
+absl::StatusOr<cv::Mat> PpocrRecognizer::ClassProbabilities(const cv::Mat& line_crop_bgr,
+                                                            CanvasLayout* layout) const {
   ASSIGN_OR_RETURN(const cv::Mat crop, ToBgr8(line_crop_bgr, options_.max_crop_side_px));
   const double aspect = static_cast<double>(crop.cols) / crop.rows;
   int resized_w = std::max(1, static_cast<int>(std::ceil(kInputHeightPx * aspect)));
@@ -320,13 +363,46 @@ absl::StatusOr<cv::Mat> PpocrRecognizer::ClassProbabilities(const cv::Mat& line_
   cv::resize(crop, canvas(cv::Rect(0, 0, resized_w, kInputHeightPx)),
              cv::Size(resized_w, kInputHeightPx), 0, 0,
              shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
+  if (layout != nullptr) *layout = {crop.cols, resized_w, net->width_px};
   return RunNet(*net, canvas);
 }
 
 absl::StatusOr<RecognizedText> PpocrRecognizer::Recognize(const cv::Mat& line_crop_bgr,
                                                           const RecognizeOptions& options) const {
-  ASSIGN_OR_RETURN(const cv::Mat probabilities, ClassProbabilities(line_crop_bgr));
-  return CtcGreedyDecode(probabilities, charset_, options_.decode, options.digits_only);
+  CanvasLayout layout;
+  ASSIGN_OR_RETURN(const cv::Mat probabilities, ClassProbabilities(line_crop_bgr, &layout));
+  ASSIGN_OR_RETURN(CtcDecoded decoded, CtcGreedyDecodeWords(probabilities, charset_,
+                                                            options_.decode, options.digits_only));
+  RecognizedText result = std::move(decoded.text);
+  for (CtcWord& w : decoded.words) {
+    RecognizedWord word;
+    word.text = std::move(w.text);
+    word.confidence = w.confidence;
+    StepSpanToCropPx(w.first_step, w.last_step, probabilities.rows, layout, &word.x_begin_px,
+                     &word.x_end_px);
+    result.words.push_back(std::move(word));
+  }
+  if (options_.snap_words_to_ink && !result.words.empty()) {
+    // One step in crop pixels.
+    const float step_crop_px = static_cast<float>(layout.canvas_width_px) /
+                               std::max(1, probabilities.rows) * layout.crop_width_px /
+                               std::max(1, layout.resized_width_px);
+    SnapWordsToInk(line_crop_bgr, 1.5f * step_crop_px, &result.words);
+  }
+  return result;
+}
+
+void StepSpanToCropPx(int first_step, int last_step, int num_steps,
+                      const PpocrRecognizer::CanvasLayout& layout, float* x_begin_px,
+                      float* x_end_px) {
+  const float step_px = static_cast<float>(layout.canvas_width_px) / std::max(1, num_steps);
+  const float to_crop =
+      static_cast<float>(layout.crop_width_px) / std::max(1, layout.resized_width_px);
+  const auto crop_x = [&](float canvas_x) {
+    return std::clamp(canvas_x, 0.0f, static_cast<float>(layout.resized_width_px)) * to_crop;
+  };
+  *x_begin_px = crop_x(first_step * step_px);
+  *x_end_px = crop_x((last_step + 1) * step_px);
 }
 
 }  // namespace signmap::ocr

@@ -86,6 +86,28 @@ absl::StatusOr<RecognizedText> CtcGreedyDecode(const cv::Mat& probabilities,
                                                const CtcCharset& charset,
                                                const CtcDecodeOptions& options, bool digits_only);
 
+// One word of a CTC decode with the time steps (rows of `probabilities`)
+// its symbols were emitted on: where the network saw it.
+struct CtcWord {
+  std::string text;         // UTF-8, no spaces (after the 0/o fix)
+  int first_step = 0;       // first step of the run of its first symbol
+  int last_step = 0;        // last step of the run of its last symbol (inclusive)
+  float confidence = 0.0f;  // [0, 1] mean of its symbols' run maxima
+};
+
+struct CtcDecoded {
+  RecognizedText text;         // as CtcGreedyDecode returns it (text.words empty)
+  std::vector<CtcWord> words;  // left to right; joined by spaces = text.text
+};
+
+// CtcGreedyDecode, also returning the words with their steps. Digits-only:
+// the digits of all kept words form ONE word (the text has no spaces), from
+// the first digit's first step to the last digit's last step.
+absl::StatusOr<CtcDecoded> CtcGreedyDecodeWords(const cv::Mat& probabilities,
+                                                const CtcCharset& charset,
+                                                const CtcDecodeOptions& options,
+                                                bool digits_only);
+
 struct PpocrRecognizerOptions {
   // Widths of the networks to load (files ppocr_rec_v4_w<W>.onnx, converted
   // by fetch_models.sh); each a multiple of 8. More widths cost memory and
@@ -95,6 +117,10 @@ struct PpocrRecognizerOptions {
   CtcDecodeOptions decode;
   // Crops with a side longer than this are rejected (INVALID_ARGUMENT).
   int max_crop_side_px = 4096;  // > 0
+  // Move each word's edges from the CTC steps (about one step, ~0.2 x the
+  // text height, off) to the crop's ink within 1.5 steps (SnapWordsToInk,
+  // word_ink.h). Only RecognizedText::words change, never the text.
+  bool snap_words_to_ink = true;
   // Run each network once in Create() so that the first request does not pay
   // OpenCV's lazy initialisation.
   bool warm_up = true;
@@ -119,13 +145,29 @@ class PpocrRecognizer final : public TextRecognizer {
   static absl::StatusOr<std::unique_ptr<PpocrRecognizer>> Create(
       const std::string& model_dir, const PpocrRecognizerOptions& options = {});
 
+  std::string_view name() const override { return "ppocr_v4_ctc"; }
+
+  // Reads the text with RecognizedText::words located in the crop: a word
+  // spans the steps from its first symbol's first emission to its last
+  // symbol's last emission, mapped back through the right padding and the
+  // resize to crop columns (see StepSpanToCropPx), then (when
+  // options.snap_words_to_ink) fitted to the ink near those edges.
   absl::StatusOr<RecognizedText> Recognize(const cv::Mat& line_crop_bgr,
                                            const RecognizeOptions& options) const override;
-  std::string_view name() const override { return "ppocr_v4_ctc"; }
 
   // The class probabilities of one crop (T x C, CV_32FC1) — for tools that
   // decode differently or analyse confidences.
   absl::StatusOr<cv::Mat> ClassProbabilities(const cv::Mat& line_crop_bgr) const;
+
+  // How a crop was placed on a network's input canvas.
+  struct CanvasLayout {
+    int crop_width_px = 0;     // the crop as given
+    int resized_width_px = 0;  // its width on the canvas (height kInputHeightPx)
+    int canvas_width_px = 0;   // the network's input width (grey padding after the crop)
+  };
+  // Probabilities and the layout they were computed on.
+  absl::StatusOr<cv::Mat> ClassProbabilities(const cv::Mat& line_crop_bgr,
+                                             CanvasLayout* layout) const;
 
   const CtcCharset& charset() const { return charset_; }
   const PpocrRecognizerOptions& options() const { return options_; }
@@ -147,5 +189,14 @@ class PpocrRecognizer final : public TextRecognizer {
   const CtcCharset charset_;
   const std::vector<std::unique_ptr<WidthNet>> nets_;  // ascending width
 };
+
+// Maps the CTC steps [first_step, last_step] (inclusive) of a T-step output
+// back to crop columns [*x_begin_px, *x_end_px): step t covers canvas
+// columns [t, t + 1) * canvas_width / T; canvas columns beyond the resized
+// crop are padding and clamp to the crop's right edge; the rest scale by
+// crop_width / resized_width.
+void StepSpanToCropPx(int first_step, int last_step, int num_steps,
+                      const PpocrRecognizer::CanvasLayout& layout, float* x_begin_px,
+                      float* x_end_px);
 
 }  // namespace signmap::ocr

@@ -23,12 +23,9 @@ absl::Status RectifyOptions::Validate() const {
   return absl::OkStatus();
 }
 
-absl::StatusOr<cv::Mat> RectifyQuad(const cv::Mat& image, const std::array<cv::Point2f, 4>& quad_px,
-                                    const RectifyOptions& options) {
+absl::StatusOr<RectifyGeometry> ComputeRectifyGeometry(const std::array<cv::Point2f, 4>& quad_px,
+                                                       const RectifyOptions& options) {
   if (absl::Status s = options.Validate(); !s.ok()) return s;
-  if (image.empty() || image.cols <= 0 || image.rows <= 0) {
-    return absl::InvalidArgumentError("RectifyQuad: empty image");
-  }
   for (const cv::Point2f& p : quad_px) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
       return absl::InvalidArgumentError("RectifyQuad: non-finite quad corner");
@@ -64,9 +61,23 @@ absl::StatusOr<cv::Mat> RectifyQuad(const cv::Mat& image, const std::array<cv::P
   const float w = text_w * scale;
   const float h = text_h * scale;
   const cv::Point2f dst[4] = {{m, m}, {m + w, m}, {m + w, m + h}, {m, m + h}};
-  const cv::Mat H = cv::getPerspectiveTransform(quad_px.data(), dst);
+  RectifyGeometry g;
+  g.image_to_crop = cv::Matx33d(cv::getPerspectiveTransform(quad_px.data(), dst));
+  g.crop_size = cv::Size(out_w, out_h);
+  g.text_rect = cv::Rect2f(m, m, w, h);
+  return g;
+}
+
+absl::StatusOr<cv::Mat> RectifyQuad(const cv::Mat& image, const std::array<cv::Point2f, 4>& quad_px,
+                                    const RectifyOptions& options) {
+  if (absl::Status s = options.Validate(); !s.ok()) return s;
+  if (image.empty() || image.cols <= 0 || image.rows <= 0) {
+    return absl::InvalidArgumentError("RectifyQuad: empty image");
+  }
+  absl::StatusOr<RectifyGeometry> g = ComputeRectifyGeometry(quad_px, options);
+  if (!g.ok()) return g.status();
   cv::Mat out;
-  cv::warpPerspective(image, out, H, cv::Size(out_w, out_h), cv::INTER_LINEAR,
+  cv::warpPerspective(image, out, cv::Mat(g->image_to_crop), g->crop_size, cv::INTER_LINEAR,
                       cv::BORDER_REPLICATE);
   return out;
 }

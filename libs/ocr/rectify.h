@@ -8,6 +8,7 @@
 
 #include <array>
 #include <opencv2/core/mat.hpp>
+#include <opencv2/core/matx.hpp>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -44,6 +45,20 @@ struct RectifyOptions {
 // with an edge shorter than 1 px, or a result larger than max_side_px.
 absl::StatusOr<cv::Mat> RectifyQuad(const cv::Mat& image, const std::array<cv::Point2f, 4>& quad_px,
                                     const RectifyOptions& options = {});
+
+// Where RectifyQuad puts a quad: for mapping positions found in the crop
+// (e.g. word extents) back to image pixels.
+struct RectifyGeometry {
+  cv::Matx33d image_to_crop;  // homography, image px -> crop px
+  cv::Size crop_size;         // the crop RectifyQuad returns [px]
+  cv::Rect2f text_rect;       // the quad itself inside the crop (margins around it) [crop px]
+};
+
+// The geometry RectifyQuad(image, quad_px, options) uses, without warping.
+// Errors: as RectifyQuad (bad options, non-finite or degenerate quad, too
+// large a result).
+absl::StatusOr<RectifyGeometry> ComputeRectifyGeometry(const std::array<cv::Point2f, 4>& quad_px,
+                                                       const RectifyOptions& options = {});
 
 // Contrast normalisation of a line crop: the grey values between the 2nd
 // and 98th percentile of the crop's luminance are stretched linearly to

@@ -73,6 +73,27 @@ std::string NormalizeSpaces(const std::string& text) {
   return absl::StrJoin(words, " ");
 }
 
+// Tesseract's words of the last Recognize(), left to right, with their
+// boxes in pixels of the image it read (x only) and their own confidences.
+std::vector<RecognizedWord> WordBoxes(tesseract::TessBaseAPI& api) {
+  std::vector<RecognizedWord> words;
+  std::unique_ptr<tesseract::ResultIterator> it(api.GetIterator());
+  if (it == nullptr || it->Empty(tesseract::RIL_WORD)) return words;
+  do {
+    std::unique_ptr<char[]> text(it->GetUTF8Text(tesseract::RIL_WORD));
+    int left = 0, top = 0, right = 0, bottom = 0;
+    if (text == nullptr ||
+        !it->BoundingBox(tesseract::RIL_WORD, &left, &top, &right, &bottom)) {
+      continue;
+    }
+    const std::string word = NormalizeSpaces(text.get());
+    if (word.empty() || right <= left) continue;
+    words.push_back({word, static_cast<float>(left), static_cast<float>(right),
+                     std::clamp(it->Confidence(tesseract::RIL_WORD) / 100.0f, 0.0f, 1.0f)});
+  } while (it->Next(tesseract::RIL_WORD));
+  return words;
+}
+
 }  // namespace
 
 std::string_view BinarizationName(Binarization b) {
@@ -264,6 +285,11 @@ RecognizedText TesseractRecognizer::ReadCandidate(const cv::Mat& padded, bool di
     std::unique_ptr<char[]> text(api_->GetUTF8Text());
     out.text = NormalizeSpaces(text ? text.get() : "");
     out.confidence = out.text.empty() ? 0.0f : std::clamp(api_->MeanTextConf() / 100.0f, 0.f, 1.f);
+    out.words = WordBoxes(*api_);
+    // Positions only when Tesseract's words make up exactly the text.
+    std::vector<std::string> texts;
+    for (const RecognizedWord& w : out.words) texts.push_back(w.text);
+    if (absl::StrJoin(texts, " ") != out.text) out.words.clear();
     return out;
   }
   // Digits only. With the whitelist set on the whole line, Tesseract forces
@@ -316,9 +342,17 @@ RecognizedText TesseractRecognizer::ReadCandidate(const cv::Mat& padded, bool di
     out.text += digits;
     conf_sum += conf;
     ++kept;
+    // The digits of all kept words are one word: from the first kept word's
+    // box to the last one's (padded-candidate pixels; mapped by the caller).
+    if (out.words.empty()) {
+      out.words.push_back({"", static_cast<float>(w.left), 0.0f, 0.0f});
+    }
+    out.words.back().text += digits;
+    out.words.back().x_end_px = static_cast<float>(w.right);
   }
   api_->SetVariable("tessedit_char_whitelist", "");
   out.confidence = kept > 0 ? std::clamp(conf_sum / kept, 0.0f, 1.0f) : 0.0f;
+  if (!out.words.empty()) out.words.back().confidence = out.confidence;
   return out;
 }
 
@@ -383,6 +417,20 @@ absl::StatusOr<TesseractRecognizer::Detailed> TesseractRecognizer::RecognizeDeta
   api_->Clear();
   if (best.result.text.empty() || best.result.confidence < options_.min_confidence) {
     best.result = RecognizedText{};
+  }
+  // Word boxes of the winning candidate: padded, rescaled pixels -> crop
+  // pixels (remove the quiet zone, undo the rescale to `grey`'s size).
+  const float to_crop = static_cast<float>(bgr->cols) / grey.cols;
+  for (RecognizedWord& w : best.result.words) {
+    const auto crop_x = [&](float x) {
+      return std::clamp((x - pad) * to_crop, 0.0f, static_cast<float>(bgr->cols));
+    };
+    w.x_begin_px = crop_x(w.x_begin_px);
+    w.x_end_px = crop_x(w.x_end_px);
+  }
+  if (std::any_of(best.result.words.begin(), best.result.words.end(),
+                  [](const RecognizedWord& w) { return w.x_end_px <= w.x_begin_px; })) {
+    best.result.words.clear();  // a box entirely in the quiet zone: no usable positions
   }
   return best;
 }

@@ -18,6 +18,13 @@
 // "512" and "S12" reads "512". (Whitelisting the whole line instead forces
 // "Room" into digits and Tesseract then reports confidence 0.)
 //
+// Word positions (RecognizedText::words): Tesseract's own word boxes
+// (ResultIterator at RIL_WORD) of the winning candidate, mapped back
+// through the quiet zone and the rescale to columns of the given crop, with
+// each word's own confidence; digits-only: one word from the first kept
+// digit word's box to the last one's. No positions when Tesseract's words
+// do not spell the line's text.
+//
 // Tesseract data: options.tessdata_dir, else $TESSDATA_PREFIX, else Debian's
 // /usr/share/tesseract-ocr/5/tessdata; the folder must hold
 // <language>.traineddata.

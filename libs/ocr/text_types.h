@@ -7,6 +7,7 @@
 #include <array>
 #include <opencv2/core/types.hpp>
 #include <string>
+#include <vector>
 
 namespace signmap::ocr {
 
@@ -21,10 +22,27 @@ struct TextRegion {
   float score = 0.0f;
 };
 
+// One word of a recognized line, located where the recognizer measured it
+// in the crop it was given.
+struct RecognizedWord {
+  std::string text;  // UTF-8, no spaces
+  // Horizontal extent in pixels of the crop passed to Recognize() (x to the
+  // right, 0 = the crop's left edge): the word's ink spans columns
+  // [x_begin_px, x_end_px). 0 <= x_begin_px < x_end_px <= crop width.
+  float x_begin_px = 0.0f;
+  float x_end_px = 0.0f;
+  float confidence = 0.0f;  // [0, 1], of this word alone
+};
+
 // The text read from one line crop.
 struct RecognizedText {
   std::string text;         // UTF-8; empty when nothing was read
   float confidence = 0.0f;  // [0, 1]; 0 when `text` is empty
+  // The words of `text`, left to right, with their positions; joined by
+  // single spaces they equal `text`. Empty when the engine measured no
+  // positions (callers then fall back to an estimate, see SplitWords in
+  // ocr_pipeline.h).
+  std::vector<RecognizedWord> words = {};
 };
 
 }  // namespace signmap::ocr
