@@ -303,6 +303,67 @@ TEST_P(MapStoreConformanceTest, KeyframesAndMapPoints) {
   EXPECT_EQ(store_->GetMap("m")->map_point_count, 2);
 }
 
+// Visual keyframes carry their features (schema version 4): every field,
+// every descriptor byte value and a 1,000-feature keyframe survive the
+// round trip; laser keyframes (none) stay empty; pages and replays work as
+// for other keyframes.
+TEST_P(MapStoreConformanceTest, KeyframeFeaturesRoundTripAndPage) {
+  ASSERT_TRUE(store_->CreateMap(Map("m"), kT0).ok());
+  Keyframe laser;
+  laser.id = 1;
+  laser.stamp = kT0;
+  Keyframe visual;
+  visual.id = 2;
+  visual.stamp = kT0 + absl::Milliseconds(100);
+  visual.pose.position_m = {1, 2, 0.3};
+  visual.camera_id = "robot-1/camera";
+  for (int i = 0; i < 1000; ++i) {
+    KeyframeFeature f;
+    f.x_px = -0.5f + 0.637f * i;
+    f.y_px = 479.75f - 0.25f * i;
+    f.octave = i % 8;
+    f.size_px = 31.0f * (1 + f.octave);
+    f.angle_deg = i % 7 == 0 ? -1.0f : 359.99f * (i % 100) / 100;
+    f.map_point_id = i % 3 == 0 ? 0 : (int64_t{1} << 40) + i;
+    for (size_t b = 0; b < kKeyframeDescriptorBytes; ++b) {
+      f.descriptor.push_back(static_cast<char>((b * 37 + i) & 0xff));
+    }
+    visual.features.push_back(std::move(f));
+  }
+  Keyframe small = visual;
+  small.id = 3;
+  small.features.resize(1);
+  small.camera_id.clear();
+  const BatchKey key{"kf-features", 77};
+  ASSERT_TRUE(store_->AddKeyframes("m", key, {laser, visual, small}, kT0).ok());
+  EXPECT_TRUE(store_->AddKeyframes("m", key, {laser, visual, small}, kT0)->replayed);
+  std::vector<Keyframe> listed;
+  std::string token;
+  int pages = 0;
+  do {
+    absl::StatusOr<Page<Keyframe>> page = store_->ListKeyframes("m", {1, token});
+    ASSERT_TRUE(page.ok()) << page.status();
+    ASSERT_EQ(page->items.size(), 1u);
+    listed.push_back(page->items[0]);
+    token = page->next_page_token;
+    ++pages;
+  } while (!token.empty() && pages < 10);
+  ASSERT_EQ(listed.size(), 3u);
+  EXPECT_EQ(listed[0].id, 1);
+  EXPECT_TRUE(listed[0].features.empty());
+  EXPECT_EQ(listed[0].camera_id, "");
+  EXPECT_EQ(listed[1].id, 2);
+  EXPECT_EQ(listed[1].camera_id, "robot-1/camera");
+  ASSERT_EQ(listed[1].features.size(), visual.features.size());
+  for (size_t i = 0; i < visual.features.size(); ++i) {
+    ASSERT_EQ(listed[1].features[i], visual.features[i]) << "feature " << i;
+  }
+  EXPECT_EQ(listed[1].pose.position_m, visual.pose.position_m);
+  ASSERT_EQ(listed[2].features.size(), 1u);
+  EXPECT_EQ(listed[2].features[0], visual.features[0]);
+  EXPECT_EQ(store_->GetMap("m")->keyframe_count, 3);
+}
+
 TEST_P(MapStoreConformanceTest, OccupancyGridVersions) {
   ASSERT_TRUE(store_->CreateMap(Map("m"), kT0).ok());
   EXPECT_EQ(store_->GetOccupancyGrid("m", 0).status().code(), absl::StatusCode::kNotFound);

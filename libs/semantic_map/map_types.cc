@@ -1,8 +1,10 @@
 #include "libs/semantic_map/map_types.h"
 
+#include <cstring>
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "libs/text/unicode.h"
 
 namespace signmap::semantic_map {
@@ -72,6 +74,71 @@ absl::string_view LandmarkKindName(LandmarkKind kind) {
     default:
       return "unspecified";
   }
+}
+
+namespace {
+
+void PutU32(uint32_t v, std::string* out) {
+  for (int b = 0; b < 4; ++b) out->push_back(static_cast<char>((v >> (8 * b)) & 0xff));
+}
+void PutU64(uint64_t v, std::string* out) {
+  for (int b = 0; b < 8; ++b) out->push_back(static_cast<char>((v >> (8 * b)) & 0xff));
+}
+void PutF32(float f, std::string* out) {
+  uint32_t v;
+  std::memcpy(&v, &f, 4);
+  PutU32(v, out);
+}
+uint64_t GetU(const char* p, int bytes) {
+  uint64_t v = 0;
+  for (int b = 0; b < bytes; ++b) v |= uint64_t{static_cast<uint8_t>(p[b])} << (8 * b);
+  return v;
+}
+float GetF32(const char* p) {
+  const uint32_t v = static_cast<uint32_t>(GetU(p, 4));
+  float f;
+  std::memcpy(&f, &v, 4);
+  return f;
+}
+
+}  // namespace
+
+std::string PackKeyframeFeatures(const std::vector<KeyframeFeature>& features) {
+  std::string out;
+  out.reserve(features.size() * kKeyframeFeatureBytes);
+  for (const KeyframeFeature& f : features) {
+    PutF32(f.x_px, &out);
+    PutF32(f.y_px, &out);
+    PutF32(f.size_px, &out);
+    PutF32(f.angle_deg, &out);
+    PutU64(static_cast<uint64_t>(f.map_point_id), &out);
+    PutU32(static_cast<uint32_t>(f.octave), &out);
+    std::string d = f.descriptor.substr(0, kKeyframeDescriptorBytes);
+    d.resize(kKeyframeDescriptorBytes, '\0');
+    out += d;
+  }
+  return out;
+}
+
+absl::StatusOr<std::vector<KeyframeFeature>> UnpackKeyframeFeatures(absl::string_view packed) {
+  if (packed.size() % kKeyframeFeatureBytes != 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("keyframe features: ", packed.size(), " bytes is not a multiple of ",
+                     kKeyframeFeatureBytes));
+  }
+  std::vector<KeyframeFeature> out(packed.size() / kKeyframeFeatureBytes);
+  for (size_t i = 0; i < out.size(); ++i) {
+    const char* p = packed.data() + i * kKeyframeFeatureBytes;
+    KeyframeFeature& f = out[i];
+    f.x_px = GetF32(p);
+    f.y_px = GetF32(p + 4);
+    f.size_px = GetF32(p + 8);
+    f.angle_deg = GetF32(p + 12);
+    f.map_point_id = static_cast<int64_t>(GetU(p + 16, 8));
+    f.octave = static_cast<int32_t>(static_cast<uint32_t>(GetU(p + 24, 4)));
+    f.descriptor.assign(p + 28, kKeyframeDescriptorBytes);
+  }
+  return out;
 }
 
 }  // namespace signmap::semantic_map

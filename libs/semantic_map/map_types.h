@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "libs/common/sensor_types.h"
@@ -104,6 +105,46 @@ struct TextLandmark {
   }
 };
 
+// Bytes of a keyframe feature's binary descriptor (rBRIEF, as for points).
+inline constexpr size_t kKeyframeDescriptorBytes = 32;
+// Most features one keyframe may carry.
+inline constexpr size_t kMaxKeyframeFeatures = 10000;
+
+// One keypoint of a visual keyframe (an ORB feature as extracted): what a
+// localization session needs to match images against the stored map.
+struct KeyframeFeature {
+  float x_px = 0.0f;  // raw (distorted) image, x right [px], OpenCV convention
+  float y_px = 0.0f;  // raw image, y down [px]
+  int32_t octave = 0;       // pyramid level, 0 = full resolution, in [0, 31]
+  float size_px = 0.0f;     // neighbourhood diameter at full resolution [px], >= 0
+  float angle_deg = -1.0f;  // orientation [deg] in [0, 360), clockwise; -1 = none
+  std::string descriptor;   // kKeyframeDescriptorBytes bytes (OpenCV byte order)
+  int64_t map_point_id = 0;  // observed MapPoint::id; 0 = none (not checked)
+
+  bool operator==(const KeyframeFeature& o) const {
+    return x_px == o.x_px && y_px == o.y_px && octave == o.octave && size_px == o.size_px &&
+           angle_deg == o.angle_deg && descriptor == o.descriptor &&
+           map_point_id == o.map_point_id;
+  }
+};
+
+// The stores' compact form of a keyframe's features (one BLOB / BYTEA):
+// kKeyframeFeatureBytes per feature, in order, no header; each record is,
+// little-endian,
+//   offset  0  float32  x_px
+//   offset  4  float32  y_px
+//   offset  8  float32  size_px
+//   offset 12  float32  angle_deg
+//   offset 16  int64    map_point_id
+//   offset 24  int32    octave
+//   offset 28  32 bytes descriptor
+// Empty = no features. Pack expects validated features (32-byte descriptors;
+// a shorter one is zero-padded, a longer one cut).
+inline constexpr size_t kKeyframeFeatureBytes = 60;
+std::string PackKeyframeFeatures(const std::vector<KeyframeFeature>& features);
+// INVALID_ARGUMENT when the size is not a multiple of kKeyframeFeatureBytes.
+absl::StatusOr<std::vector<KeyframeFeature>> UnpackKeyframeFeatures(absl::string_view packed);
+
 // A keyframe of the visual map.
 struct Keyframe {
   int64_t id = 0;                        // chosen by the SLAM session, > 0, unique per map
@@ -113,6 +154,10 @@ struct Keyframe {
   std::vector<std::pair<uint32_t, double>> bow_vector;
   std::string scene_label;      // ResNet scene class (paper 002); empty = none
   double scene_activity = 0.0;  // activity value of the label in [0, 1]
+  // Image features of a visual keyframe, in keypoint order; empty for a
+  // laser keyframe (whose pose is T_map_base) or one stored without them.
+  std::vector<KeyframeFeature> features;
+  std::string camera_id;  // camera that took it; empty = unknown
 };
 
 // Bytes of a map point's binary descriptor: the 256-bit rBRIEF descriptor

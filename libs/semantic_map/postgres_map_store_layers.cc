@@ -31,7 +31,8 @@ absl::StatusOr<BatchWriteResult> PostgresMapStore::AddKeyframes(
   if (replay.has_value()) return *replay;
   BatchWriteResult result;
   static const std::string kColumns = absl::StrCat(
-      "map_id, ", kKeyframeColumns, ", bow_word_ids, bow_weights, scene_label, scene_activity");
+      "map_id, ", kKeyframeColumns, ", bow_word_ids, bow_weights, scene_label, scene_activity, ",
+      kKeyframeFeatureColumns);
   const absl::Status inserted = InsertRows(
       conn_.get(), absl::StrCat("INSERT INTO keyframes (", kColumns, ")"),
       ColumnCount(kColumns.c_str()), keyframes.size(), "", "add keyframes",
@@ -45,6 +46,7 @@ absl::StatusOr<BatchWriteResult> PostgresMapStore::AddKeyframes(
           weights.push_back(weight);
         }
         p.IntArray(words).DoubleArray(weights).Text(k.scene_label).Double(k.scene_activity);
+        BindKeyframeFeatures(k, p);
       });
   if (absl::IsAlreadyExists(inserted)) return Duplicate(inserted, "keyframe");
   RETURN_IF_ERROR(inserted);
@@ -64,10 +66,13 @@ absl::StatusOr<Page<Keyframe>> PostgresMapStore::ListKeyframes(absl::string_view
   ASSIGN_OR_RETURN(
       Result r,
       conn_->Exec(absl::StrCat("SELECT ", kKeyframeColumns,
-                               ", bow_word_ids, bow_weights, scene_label, scene_activity FROM "
-                               "keyframes WHERE map_id = $1 AND id > $2 ORDER BY id LIMIT $3"),
+                               ", bow_word_ids, bow_weights, scene_label, scene_activity, ",
+                               kKeyframeFeatureColumns,
+                               " FROM keyframes WHERE map_id = $1 AND id > $2 ORDER BY id "
+                               "LIMIT $3"),
                   Params().Text(map_id).Int(after).Int(Limit(page)), "list keyframes"));
-  return ReadIdPage<Keyframe>(r, page, scope, [](const PgRow& row) {
+  absl::Status corrupt;
+  Page<Keyframe> out = ReadIdPage<Keyframe>(r, page, scope, [&](const PgRow& row) {
     Keyframe k = ReadKeyframe(row);
     constexpr int c = kKeyframeColumnCount;
     const std::vector<int64_t> words = row.result.IntArray(row.row, c);
@@ -77,8 +82,11 @@ absl::StatusOr<Page<Keyframe>> PostgresMapStore::ListKeyframes(absl::string_view
     }
     k.scene_label = row.Text(c + 2);
     k.scene_activity = row.Double(c + 3);
+    corrupt.Update(ReadKeyframeFeatures(row, c + 4, &k));
     return k;
   });
+  RETURN_IF_ERROR(corrupt);
+  return out;
 }
 
 absl::StatusOr<BatchWriteResult> PostgresMapStore::AddMapPoints(absl::string_view map_id,

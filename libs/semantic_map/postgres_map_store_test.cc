@@ -211,6 +211,54 @@ TEST_F(PostgresMapStoreTest, NewerSchemaIsRefused) {
   EXPECT_THAT(std::string(status.message()), ::testing::HasSubstr("999"));
 }
 
+// A database of schema version 3 (before keyframe features): made by a
+// current store, then turned back into the version-3 layout (migration 4's
+// columns dropped, version 3). Opening it migrates and keeps every row.
+TEST_F(PostgresMapStoreTest, Version3DatabaseMigratesKeepingRows) {
+  {
+    auto store = PostgresMapStore::Open({url_});
+    ASSERT_TRUE(store.ok()) << store.status();
+    ASSERT_TRUE((*store)->CreateMap(Map("office"), kT0).ok());
+    Keyframe k;
+    k.id = 4;
+    k.stamp = kT0;
+    k.pose.position_m = {1.5, -2, 0};
+    k.scene_label = "corridor";
+    ASSERT_TRUE((*store)->AddKeyframes("office", {"old-kf", 5}, {k}, kT0).ok());
+  }
+  ASSERT_EQ(PostgresMapStore::SchemaVersion(), 4);
+  {
+    auto conn = pg::Conn::Connect(url_, 10, "test");
+    ASSERT_TRUE(conn.ok());
+    ASSERT_TRUE((*conn)
+                    ->ExecScript("ALTER TABLE keyframes DROP COLUMN features;"
+                                 "ALTER TABLE keyframes DROP COLUMN camera_id;"
+                                 "UPDATE schema_version SET version = 3",
+                                 "downgrade")
+                    .ok());
+  }
+  auto store = PostgresMapStore::Open({url_});
+  ASSERT_TRUE(store.ok()) << store.status();
+  absl::StatusOr<Page<Keyframe>> page = (*store)->ListKeyframes("office", {10, ""});
+  ASSERT_TRUE(page.ok()) << page.status();
+  ASSERT_EQ(page->items.size(), 1u);
+  EXPECT_EQ(page->items[0].scene_label, "corridor");
+  EXPECT_EQ(page->items[0].pose.position_m, Eigen::Vector3d(1.5, -2, 0));
+  EXPECT_TRUE(page->items[0].features.empty());
+  Keyframe v;
+  v.id = 5;
+  v.camera_id = "cam";
+  v.features.resize(3);
+  for (KeyframeFeature& f : v.features) f.descriptor.assign(kKeyframeDescriptorBytes, '\0');
+  v.features[2].map_point_id = 77;
+  ASSERT_TRUE((*store)->AddKeyframes("office", {}, {v}, kT0).ok());
+  page = (*store)->ListKeyframes("office", {10, ""});
+  ASSERT_TRUE(page.ok());
+  ASSERT_EQ(page->items.size(), 2u);
+  EXPECT_EQ(page->items[1].features, v.features);
+  EXPECT_EQ(page->items[1].camera_id, "cam");
+}
+
 TEST_F(PostgresMapStoreTest, ReconnectsAfterTheConnectionIsKilled) {
   auto store = PostgresMapStore::Open({url_});
   ASSERT_TRUE(store.ok());

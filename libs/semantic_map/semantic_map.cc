@@ -456,6 +456,10 @@ absl::StatusOr<BatchWriteResult> SemanticMap::AddKeyframes(absl::string_view map
     }
     fingerprint.Add(k.scene_label);
     fingerprint.Add(k.scene_activity);
+    // Only when set, so fingerprints of feature-less batches recorded before
+    // features existed still match a replay.
+    if (!k.features.empty()) fingerprint.Add(PackKeyframeFeatures(k.features));
+    if (!k.camera_id.empty()) fingerprint.Add(absl::string_view("camera_id:" + k.camera_id));
   }
   return store_->AddKeyframes(map_id, {std::string(request_id), fingerprint.value()}, keyframes,
                               clock_());
@@ -464,7 +468,11 @@ absl::StatusOr<BatchWriteResult> SemanticMap::AddKeyframes(absl::string_view map
 absl::StatusOr<Page<Keyframe>> SemanticMap::ListKeyframes(absl::string_view map_id,
                                                           PageRequest page) {
   RETURN_IF_ERROR(ValidateMapId(map_id));
-  return store_->ListKeyframes(map_id, NormalizePage(std::move(page)));
+  // Keyframes with features are large (~60 kB with 1,000 keypoints): pages
+  // hold at most kMaxKeyframePageSize of them.
+  page = NormalizePage(std::move(page));
+  page.page_size = std::min(page.page_size, kMaxKeyframePageSize);
+  return store_->ListKeyframes(map_id, page);
 }
 
 absl::StatusOr<BatchWriteResult> SemanticMap::AddMapPoints(absl::string_view map_id,

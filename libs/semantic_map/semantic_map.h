@@ -132,7 +132,9 @@ class SemanticMap {
   absl::StatusOr<BatchWriteResult> AddKeyframes(absl::string_view map_id,
                                                 absl::string_view request_id,
                                                 std::vector<Keyframe> keyframes);
+  // Pages of at most kMaxKeyframePageSize keyframes (they carry features).
   absl::StatusOr<Page<Keyframe>> ListKeyframes(absl::string_view map_id, PageRequest page);
+  static constexpr int kMaxKeyframePageSize = 100;
   absl::StatusOr<BatchWriteResult> AddMapPoints(absl::string_view map_id,
                                                 absl::string_view request_id,
                                                 std::vector<MapPoint> points);

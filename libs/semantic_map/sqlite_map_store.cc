@@ -71,6 +71,10 @@ CREATE TABLE write_requests (
       "ALTER TABLE map_points ADD COLUMN descriptor BLOB NOT NULL DEFAULT x'';",
       // 3: landmark revision for replica-safe landmark caches.
       "ALTER TABLE maps ADD COLUMN landmark_revision INTEGER NOT NULL DEFAULT 0;",
+      // 4: visual keyframe features (PackKeyframeFeatures' layout, map_types.h;
+      // empty = none) and the camera id (empty = unknown).
+      "ALTER TABLE keyframes ADD COLUMN features BLOB NOT NULL DEFAULT x'';"
+      "ALTER TABLE keyframes ADD COLUMN camera_id TEXT NOT NULL DEFAULT '';",
   };
   return *kMigrations;
 }

@@ -22,7 +22,8 @@ absl::StatusOr<BatchWriteResult> SqliteMapStore::AddKeyframes(
   BatchWriteResult result;
   {
     static const std::string kColumns =
-        absl::StrCat("map_id, ", kKeyframeColumns, ", bow, scene_label, scene_activity");
+        absl::StrCat("map_id, ", kKeyframeColumns, ", bow, scene_label, scene_activity, ",
+                     kKeyframeFeatureColumns);
     static const std::string kSql = absl::StrCat("INSERT INTO keyframes (", kColumns, ") VALUES ",
                                                  RowPlaceholders(ColumnCount(kColumns.c_str())));
     ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
@@ -30,6 +31,7 @@ absl::StatusOr<BatchWriteResult> SqliteMapStore::AddKeyframes(
       StmtValues values(s.get());
       BindKeyframePose(map_id, k, values);
       values.Bytes(PackBow(k.bow_vector)).Text(k.scene_label).Double(k.scene_activity);
+      BindKeyframeFeatures(k, values);
       const absl::Status status = s->Run();
       if (absl::IsAlreadyExists(status)) {
         return absl::AlreadyExistsError(absl::StrCat("keyframe ", k.id, " already exists"));
@@ -53,18 +55,23 @@ absl::StatusOr<Page<Keyframe>> SqliteMapStore::ListKeyframes(absl::string_view m
   RETURN_IF_ERROR(CheckMapExists(map_id));
   static const std::string kSql =
       absl::StrCat("SELECT ", kKeyframeColumns,
-                   ", bow, scene_label, scene_activity FROM keyframes WHERE map_id = ? AND id > ? "
-                   "ORDER BY id LIMIT ?");
+                   ", bow, scene_label, scene_activity, ", kKeyframeFeatureColumns,
+                   " FROM keyframes WHERE map_id = ? AND id > ? ORDER BY id LIMIT ?");
   ASSIGN_OR_RETURN(auto s, db_->Prepare(kSql.c_str()));
   s->BindText(1, map_id).Bind(2, after).Bind(3, Limit(page));
-  return ReadIdPage<Keyframe>(s.get(), page, scope, [](const sqlite::Stmt& row) {
+  absl::Status corrupt;
+  ASSIGN_OR_RETURN(
+      Page<Keyframe> out, ReadIdPage<Keyframe>(s.get(), page, scope, [&](const sqlite::Stmt& row) {
     Keyframe k = ReadKeyframe(row);
     constexpr int c = kKeyframeColumnCount;
     k.bow_vector = UnpackBow(row.Blob(c));
     k.scene_label = row.Text(c + 1);
     k.scene_activity = row.Double(c + 2);
+    corrupt.Update(ReadKeyframeFeatures(row, c + 3, &k));
     return k;
-  });
+  }));
+  RETURN_IF_ERROR(corrupt);
+  return out;
 }
 
 absl::StatusOr<BatchWriteResult> SqliteMapStore::AddMapPoints(absl::string_view map_id,

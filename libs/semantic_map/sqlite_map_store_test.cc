@@ -128,6 +128,95 @@ TEST_F(SqliteMapStoreTest, NewerSchemaIsRefused) {
   EXPECT_THAT(std::string(status.message()), ::testing::HasSubstr("999"));
 }
 
+// A file of schema version 3 (before keyframe features): made by a current
+// store, then turned back into the version-3 layout (the two columns of
+// migration 4 dropped, the version set to 3) as a map-service of that
+// release left it. Opening it migrates to the current version and keeps
+// every row; old keyframes have no features.
+TEST_F(SqliteMapStoreTest, Version3FileMigratesKeepingRows) {
+  const absl::Time t0 = absl::FromUnixSeconds(1'700'000'000);
+  {
+    auto store = SqliteMapStore::Open({path_});
+    ASSERT_TRUE(store.ok()) << store.status();
+    MapInfo map;
+    map.map_id = "office";
+    ASSERT_TRUE((*store)->CreateMap(map, t0).ok());
+    Keyframe k;
+    k.id = 4;
+    k.stamp = t0;
+    k.pose.position_m = {1.5, -2, 0};
+    k.bow_vector = {{7, 0.5}};
+    k.scene_label = "corridor";
+    ASSERT_TRUE((*store)->AddKeyframes("office", {"old-kf", 5}, {k}, t0).ok());
+    MapPoint p;
+    p.id = 9;
+    p.position_m = {1, 2, 3};
+    p.keyframe_ids = {4};
+    ASSERT_TRUE((*store)->AddMapPoints("office", {}, {p}, t0).ok());
+  }
+  ASSERT_EQ(SqliteMapStore::SchemaVersion(), 4);
+  Pragma(path_, "ALTER TABLE keyframes DROP COLUMN features");
+  Pragma(path_, "ALTER TABLE keyframes DROP COLUMN camera_id");
+  Pragma(path_, "UPDATE schema_version SET version = 3");
+  ASSERT_EQ(Pragma(path_, "SELECT version FROM schema_version"), "3");
+  ASSERT_EQ(Pragma(path_, "SELECT COUNT(*) FROM pragma_table_info('keyframes') WHERE name = "
+                          "'features'"),
+            "0");
+
+  auto store = SqliteMapStore::Open({path_});
+  ASSERT_TRUE(store.ok()) << store.status();
+  EXPECT_EQ(Pragma(path_, "SELECT version FROM schema_version"), "4");
+  absl::StatusOr<Page<Keyframe>> page = (*store)->ListKeyframes("office", {10, ""});
+  ASSERT_TRUE(page.ok()) << page.status();
+  ASSERT_EQ(page->items.size(), 1u);
+  EXPECT_EQ(page->items[0].id, 4);
+  EXPECT_EQ(page->items[0].scene_label, "corridor");
+  EXPECT_EQ(page->items[0].pose.position_m, Eigen::Vector3d(1.5, -2, 0));
+  EXPECT_TRUE(page->items[0].features.empty());
+  EXPECT_EQ((*store)->ListMapPoints("office", {10, ""})->items.size(), 1u);
+  EXPECT_EQ((*store)->GetMap("office")->keyframe_count, 1);
+  // The old request id still replays; new keyframes get features.
+  Keyframe k;
+  k.id = 4;
+  k.stamp = t0;
+  k.pose.position_m = {1.5, -2, 0};
+  k.bow_vector = {{7, 0.5}};
+  k.scene_label = "corridor";
+  EXPECT_TRUE((*store)->AddKeyframes("office", {"old-kf", 5}, {k}, t0)->replayed);
+  Keyframe v;
+  v.id = 5;
+  v.features.resize(2);
+  v.features[1].x_px = 12.5f;
+  for (KeyframeFeature& f : v.features) f.descriptor.assign(kKeyframeDescriptorBytes, '\x5a');
+  ASSERT_TRUE((*store)->AddKeyframes("office", {}, {v}, t0).ok());
+  page = (*store)->ListKeyframes("office", {10, ""});
+  ASSERT_TRUE(page.ok());
+  ASSERT_EQ(page->items.size(), 2u);
+  ASSERT_EQ(page->items[1].features.size(), 2u);
+  EXPECT_EQ(page->items[1].features[1].x_px, 12.5f);
+}
+
+// A features blob that is not a whole number of records is DATA_LOSS naming
+// the keyframe, not a crash or a silently empty keyframe.
+TEST_F(SqliteMapStoreTest, CorruptFeatureBlobIsDataLoss) {
+  {
+    auto store = SqliteMapStore::Open({path_});
+    ASSERT_TRUE(store.ok());
+    MapInfo map;
+    map.map_id = "office";
+    ASSERT_TRUE((*store)->CreateMap(map, absl::UnixEpoch()).ok());
+    Keyframe k;
+    k.id = 8;
+    ASSERT_TRUE((*store)->AddKeyframes("office", {}, {k}, absl::UnixEpoch()).ok());
+  }
+  Pragma(path_, "UPDATE keyframes SET features = x'010203'");
+  auto store = SqliteMapStore::Open({path_});
+  ASSERT_TRUE(store.ok());
+  const absl::Status status = (*store)->ListKeyframes("office", {10, ""}).status();
+  EXPECT_EQ(status.code(), absl::StatusCode::kDataLoss) << status;
+  EXPECT_THAT(std::string(status.message()), ::testing::HasSubstr("keyframe 8"));
+}
+
 TEST_F(SqliteMapStoreTest, MissingDirectoryIsFailedPrecondition) {
   EXPECT_EQ(SqliteMapStore::Open({dir_ + "/no/such/dir/map.db"}).status().code(),
             absl::StatusCode::kFailedPrecondition);

@@ -132,6 +132,9 @@ inline constexpr char kLandmarkInsertColumns[] =
 // after BindKeyframePose's map_id and these).
 inline constexpr char kKeyframeColumns[] = "id, stamp_us, x, y, z, qw, qx, qy, qz";
 inline constexpr int kKeyframeColumnCount = ColumnCount(kKeyframeColumns);
+// Columns of `keyframes` after the bag-of-words and scene columns, in
+// BindKeyframeFeatures' / ReadKeyframeFeatures' order (schema version 4).
+inline constexpr char kKeyframeFeatureColumns[] = "features, camera_id";
 // Scalar columns of `map_points`, in ReadMapPoint's order; the stores
 // append keyframe_ids and descriptor.
 inline constexpr char kMapPointColumns[] = "id, x, y, z";
@@ -286,6 +289,26 @@ void BindKeyframePose(absl::string_view map_id, const Keyframe& k, Values& v) {
   v.Text(map_id).Int(k.id).Int(Micros(k.stamp));
   for (int i = 0; i < 3; ++i) v.Double(k.pose.position_m[i]);
   v.Double(q.w()).Double(q.x()).Double(q.y()).Double(q.z());
+}
+
+// kKeyframeFeatureColumns: the packed features (map_types.h) and camera id.
+template <typename Values>
+void BindKeyframeFeatures(const Keyframe& k, Values& v) {
+  v.Bytes(PackKeyframeFeatures(k.features)).Text(k.camera_id);
+}
+
+// Reads kKeyframeFeatureColumns starting at `column`; DATA_LOSS naming the
+// keyframe when the stored blob is not a whole number of records.
+template <typename Row>
+absl::Status ReadKeyframeFeatures(const Row& r, int column, Keyframe* k) {
+  absl::StatusOr<std::vector<KeyframeFeature>> features = UnpackKeyframeFeatures(r.Blob(column));
+  if (!features.ok()) {
+    return absl::DataLossError(
+        absl::StrCat("keyframe ", k->id, ": stored ", features.status().message()));
+  }
+  k->features = *std::move(features);
+  k->camera_id = r.Text(column + 1);
+  return absl::OkStatus();
 }
 
 template <typename Values>

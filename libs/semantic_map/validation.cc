@@ -90,6 +90,45 @@ absl::Status ValidateTextObservations(std::vector<TextObservation>* observations
   return absl::OkStatus();
 }
 
+namespace {
+
+// One keyframe's features, "<at>.features[j].<field>: …".
+absl::Status CheckFeatures(const std::string& at, const std::vector<KeyframeFeature>& features) {
+  if (features.size() > kMaxKeyframeFeatures) {
+    return Invalid(at + ".features", absl::StrCat(features.size(), " items exceed the limit of ",
+                                                  kMaxKeyframeFeatures));
+  }
+  constexpr double kMaxPx = 1e6;
+  for (size_t j = 0; j < features.size(); ++j) {
+    const KeyframeFeature& f = features[j];
+    const std::string fa = absl::StrCat(at, ".features[", j, "]");
+    if (!(std::isfinite(f.x_px) && std::abs(f.x_px) <= kMaxPx)) {
+      return Invalid(fa + ".x_px", "must be finite, in [-1e6, 1e6]");
+    }
+    if (!(std::isfinite(f.y_px) && std::abs(f.y_px) <= kMaxPx)) {
+      return Invalid(fa + ".y_px", "must be finite, in [-1e6, 1e6]");
+    }
+    if (f.octave < 0 || f.octave > 31) {
+      return Invalid(fa + ".octave", absl::StrCat("must be in [0, 31], got ", f.octave));
+    }
+    if (!(std::isfinite(f.size_px) && f.size_px >= 0.0f)) {
+      return Invalid(fa + ".size_px", "must be finite and >= 0");
+    }
+    if (!(f.angle_deg == -1.0f || (f.angle_deg >= 0.0f && f.angle_deg < 360.0f))) {
+      return Invalid(fa + ".angle_deg", "must be in [0, 360) or -1");
+    }
+    if (f.descriptor.size() != kKeyframeDescriptorBytes) {
+      return Invalid(fa + ".feature_descriptor",
+                     absl::StrCat(f.descriptor.size(), " bytes; must be ",
+                                  kKeyframeDescriptorBytes, " (a 256-bit binary descriptor)"));
+    }
+    if (f.map_point_id < 0) return Invalid(fa + ".map_point_id", "must be >= 0 (0 = none)");
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
 absl::Status ValidateKeyframes(std::vector<Keyframe>* keyframes, int max_batch_size) {
   RETURN_IF_ERROR(CheckBatchSize("keyframes", keyframes->size(), max_batch_size));
   std::set<int64_t> ids;
@@ -102,6 +141,8 @@ absl::Status ValidateKeyframes(std::vector<Keyframe>* keyframes, int max_batch_s
     if (!(k.scene_activity >= 0.0 && k.scene_activity <= 1.0)) {
       return Invalid(at + ".scene_activity", "must be in [0, 1]");
     }
+    if (k.camera_id.size() > 256) return Invalid(at + ".camera_id", "longer than 256 bytes");
+    RETURN_IF_ERROR(CheckFeatures(at, k.features));
     std::sort(k.bow_vector.begin(), k.bow_vector.end());
     for (size_t w = 0; w < k.bow_vector.size(); ++w) {
       const std::string word = absl::StrCat(at, ".bow_vector[", w, "]");

@@ -35,7 +35,11 @@ absl::Status ValidateTextObservations(std::vector<TextObservation>* observations
 
 // Keyframes: ids > 0 and unique in the batch, finite poses, bag-of-words
 // weights finite and ≥ 0 with unique word ids (sorted here), scene_activity
-// in [0, 1].
+// in [0, 1], camera_id ≤ 256 bytes, at most kMaxKeyframeFeatures features
+// each with finite pixels within ±1e6 px, octave in [0, 31], size ≥ 0,
+// angle in [0, 360) or -1, a kKeyframeDescriptorBytes descriptor and
+// map_point_id ≥ 0 ("keyframes[2].features[7].feature_descriptor: 31 bytes;
+// …").
 absl::Status ValidateKeyframes(std::vector<Keyframe>* keyframes, int max_batch_size);
 
 // Map points: ids > 0 and unique in the batch, finite positions, a

@@ -1,6 +1,8 @@
 #include "libs/semantic_map/validation.h"
 
 #include <cmath>
+#include <cstring>
+#include <functional>
 
 #include "gtest/gtest.h"
 
@@ -55,6 +57,70 @@ TEST(ValidationTest, KeyframesAndGrids) {
   grid.cells[3] = 0;
   EXPECT_TRUE(ValidateOccupancyGrid(grid, 100).ok());
   EXPECT_FALSE(ValidateOccupancyGrid(grid, 3).ok());
+}
+
+TEST(ValidationTest, KeyframeFeatures) {
+  std::vector<Keyframe> keyframes(1);
+  keyframes[0].id = 3;
+  keyframes[0].features.resize(2);
+  for (KeyframeFeature& f : keyframes[0].features) f.descriptor.assign(32, '\x01');
+  ASSERT_TRUE(ValidateKeyframes(&keyframes, 10).ok());
+  const auto expect = [&](const std::function<void(KeyframeFeature*)>& spoil,
+                          const std::string& message) {
+    std::vector<Keyframe> bad = keyframes;
+    spoil(&bad[0].features[1]);
+    const absl::Status s = ValidateKeyframes(&bad, 10);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_EQ(s.message(), message);
+  };
+  expect([](KeyframeFeature* f) { f->descriptor.resize(31); },
+         "keyframes[0].features[1].feature_descriptor: 31 bytes; must be 32 (a 256-bit binary "
+         "descriptor)");
+  expect([](KeyframeFeature* f) { f->descriptor.clear(); },
+         "keyframes[0].features[1].feature_descriptor: 0 bytes; must be 32 (a 256-bit binary "
+         "descriptor)");
+  expect([](KeyframeFeature* f) { f->x_px = std::nanf(""); },
+         "keyframes[0].features[1].x_px: must be finite, in [-1e6, 1e6]");
+  expect([](KeyframeFeature* f) { f->y_px = INFINITY; },
+         "keyframes[0].features[1].y_px: must be finite, in [-1e6, 1e6]");
+  expect([](KeyframeFeature* f) { f->octave = 32; },
+         "keyframes[0].features[1].octave: must be in [0, 31], got 32");
+  expect([](KeyframeFeature* f) { f->size_px = -1; },
+         "keyframes[0].features[1].size_px: must be finite and >= 0");
+  expect([](KeyframeFeature* f) { f->angle_deg = 360; },
+         "keyframes[0].features[1].angle_deg: must be in [0, 360) or -1");
+  expect([](KeyframeFeature* f) { f->map_point_id = -5; },
+         "keyframes[0].features[1].map_point_id: must be >= 0 (0 = none)");
+  std::vector<Keyframe> many = keyframes;
+  many[0].features.resize(kMaxKeyframeFeatures + 1, keyframes[0].features[0]);
+  EXPECT_EQ(ValidateKeyframes(&many, 10).message(),
+            "keyframes[0].features: 10001 items exceed the limit of 10000");
+}
+
+TEST(ValidationTest, KeyframeFeaturesPackRoundTrip) {
+  std::vector<KeyframeFeature> features(3);
+  for (size_t i = 0; i < features.size(); ++i) {
+    features[i].x_px = -1.25f * i;
+    features[i].y_px = 1e5f + i;
+    features[i].octave = static_cast<int32_t>(i);
+    features[i].size_px = 31.5f;
+    features[i].angle_deg = i == 0 ? -1.0f : 359.5f;
+    features[i].map_point_id = i == 1 ? 0 : (int64_t{1} << 50) + i;
+    for (int b = 0; b < 32; ++b) features[i].descriptor.push_back(static_cast<char>(255 - b - i));
+  }
+  const std::string packed = PackKeyframeFeatures(features);
+  ASSERT_EQ(packed.size(), 3 * kKeyframeFeatureBytes);
+  // The documented layout: x_px little-endian at offset 0 of record 1.
+  float x1;
+  std::memcpy(&x1, packed.data() + kKeyframeFeatureBytes, 4);
+  EXPECT_EQ(x1, -1.25f);
+  EXPECT_EQ(static_cast<uint8_t>(packed[kKeyframeFeatureBytes + 28]), 254);  // descriptor[0]
+  absl::StatusOr<std::vector<KeyframeFeature>> back = UnpackKeyframeFeatures(packed);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(*back, features);
+  EXPECT_TRUE(UnpackKeyframeFeatures("")->empty());
+  EXPECT_EQ(UnpackKeyframeFeatures(packed.substr(1)).status().code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 TEST(ValidationTest, MapPoints) {

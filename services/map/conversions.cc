@@ -168,7 +168,46 @@ semantic_map::Keyframe FromProto(const v1::Keyframe& in) {
   for (const v1::BowEntry& e : in.bow_vector()) k.bow_vector.push_back({e.word_id(), e.weight()});
   k.scene_label = in.scene_label();
   k.scene_activity = in.scene_activity();
+  k.camera_id = in.camera_id();
+  k.features.reserve(in.features_size());
+  for (const v1::KeyframeFeature& f : in.features()) {
+    semantic_map::KeyframeFeature g;
+    g.x_px = f.x_px();
+    g.y_px = f.y_px();
+    g.octave = f.octave();
+    g.size_px = f.size_px();
+    g.angle_deg = f.angle_deg();
+    g.descriptor = f.feature_descriptor();
+    g.map_point_id = f.map_point_id();
+    k.features.push_back(std::move(g));
+  }
   return k;
+}
+
+void ToProto(const semantic_map::Keyframe& in, absl::string_view map_id, v1::Keyframe* out) {
+  out->set_name(absl::StrCat("maps/", map_id, "/keyframes/", in.id));
+  out->set_keyframe_id(in.id);
+  ToProto(in.stamp, out->mutable_stamp());
+  ToProto(in.pose, out->mutable_pose());
+  for (const auto& [word, weight] : in.bow_vector) {
+    v1::BowEntry* e = out->add_bow_vector();
+    e->set_word_id(word);
+    e->set_weight(weight);
+  }
+  out->set_scene_label(in.scene_label);
+  out->set_scene_activity(in.scene_activity);
+  out->set_camera_id(in.camera_id);
+  out->mutable_features()->Reserve(static_cast<int>(in.features.size()));
+  for (const semantic_map::KeyframeFeature& f : in.features) {
+    v1::KeyframeFeature* g = out->add_features();
+    g->set_x_px(f.x_px);
+    g->set_y_px(f.y_px);
+    g->set_octave(f.octave);
+    g->set_size_px(f.size_px);
+    g->set_angle_deg(f.angle_deg);
+    g->set_feature_descriptor(f.descriptor);
+    g->set_map_point_id(f.map_point_id);
+  }
 }
 
 semantic_map::OccupancyGrid FromProto(const v1::OccupancyGrid& in) {

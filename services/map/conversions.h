@@ -43,7 +43,9 @@ void ToProto(const semantic_map::TextObservation& in, absl::string_view map_id,
              v1::TextObservation* out);
 void ToProto(const semantic_map::TextLandmark& in, absl::string_view map_id, v1::TextLandmark* out);
 
+// Features are copied as they are (ValidateKeyframes checks them).
 semantic_map::Keyframe FromProto(const v1::Keyframe& in);
+void ToProto(const semantic_map::Keyframe& in, absl::string_view map_id, v1::Keyframe* out);
 
 // `field` is the path of the point in the request, e.g. "map_points[3]";
 // INVALID_ARGUMENT "<field>.position: required" without a position.

@@ -186,6 +186,17 @@ grpc::Status MapServiceImpl::ListMapPoints(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
+grpc::Status MapServiceImpl::ListKeyframes(grpc::ServerContext*,
+                                           const v1::ListKeyframesRequest* request,
+                                           v1::ListKeyframesResponse* response) {
+  SIGNMAP_RPC_ASSIGN_OR_RETURN(const std::string map_id, ParseMapName(request->parent(), "parent"));
+  SIGNMAP_RPC_ASSIGN_OR_RETURN(
+      auto page, map_->ListKeyframes(map_id, {request->page_size(), request->page_token()}));
+  for (const auto& k : page.items) ToProto(k, map_id, response->add_keyframes());
+  response->set_next_page_token(page.next_page_token);
+  return grpc::Status::OK;
+}
+
 grpc::Status MapServiceImpl::PutOccupancyGrid(grpc::ServerContext*,
                                               const v1::PutOccupancyGridRequest* request,
                                               v1::PutOccupancyGridResponse* response) {

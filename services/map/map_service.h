@@ -46,6 +46,8 @@ class MapServiceImpl final : public v1::MapService::Service {
                                     v1::BatchCreateMapPointsResponse* response) override;
   grpc::Status ListMapPoints(grpc::ServerContext* context, const v1::ListMapPointsRequest* request,
                              v1::ListMapPointsResponse* response) override;
+  grpc::Status ListKeyframes(grpc::ServerContext* context, const v1::ListKeyframesRequest* request,
+                             v1::ListKeyframesResponse* response) override;
   grpc::Status PutOccupancyGrid(grpc::ServerContext* context,
                                 const v1::PutOccupancyGridRequest* request,
                                 v1::PutOccupancyGridResponse* response) override;

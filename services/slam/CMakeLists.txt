@@ -68,3 +68,15 @@ target_compile_definitions(slam_service_binary_test PRIVATE
   SIGNMAP_SLAM_SERVICE_BINARY="$<TARGET_FILE:signmap-slam-service>"
   SIGNMAP_MAP_SERVICE_BINARY="$<TARGET_FILE:signmap-map-service>")
 add_dependencies(slam_service_binary_test signmap-slam-service signmap-map-service)
+
+# Mapping with a camera stores the visual map (keyframes with features,
+# points) in map-service; a LOCALIZATION session with a camera loads it and
+# tracks a second hotel5 drive against it, scored against the truth; the
+# stored map stays unchanged. Plus the refusals.
+signmap_cc_test(
+  NAME slam_service_localization_test
+  SRCS slam_service_localization_test.cc
+  DEPS signmap::slam_service_lib signmap::map_service_lib signmap::server_runtime_testing
+       signmap::laser_test_util signmap::vslam_sim opencv_imgcodecs opencv_imgproc
+  LABELS integration
+)

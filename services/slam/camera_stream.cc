@@ -93,6 +93,59 @@ absl::StatusOr<std::unique_ptr<CameraStream>> CameraStream::Create(
   return s;
 }
 
+absl::StatusOr<std::unique_ptr<CameraStream>> CameraStream::CreateLocalization(
+    const CameraGeometry& camera, vslam::VisualOdometryOptions options,
+    std::shared_ptr<const bow::Vocabulary> vocabulary, const vslam::MapData& stored) {
+  if (absl::Status s = camera.Validate(); !s.ok()) return s;
+  if (vocabulary == nullptr) {
+    return absl::FailedPreconditionError(
+        "session.camera: localization on a visual map needs the server's BoW vocabulary "
+        "(start it with --vocabulary_path)");
+  }
+  if (stored.keyframes.empty()) {
+    return absl::FailedPreconditionError("session.camera: the stored visual map has no keyframes");
+  }
+  absl::StatusOr<vslam::PinholeCamera> pinhole = vslam::PinholeCamera::Create(camera.intrinsics);
+  if (!pinhole.ok()) return pinhole.status();
+  absl::StatusOr<std::unique_ptr<vslam::Map>> map = vslam::BuildMap(*pinhole, stored);
+  if (!map.ok()) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "session.camera: the stored visual map is unusable: ", map.status().message()));
+  }
+  options.intrinsics = camera.intrinsics;
+  options.T_base_camera = camera.T_base_camera;
+  options.vocabulary = std::move(vocabulary);
+  options.vocabulary_path.clear();
+  options.localization_only = true;
+  std::unique_ptr<CameraStream> s(new CameraStream());
+  s->camera_ = camera;
+  s->pinhole_ = *pinhole;
+  s->localization_ = true;
+  s->T_map_vmap_ = Eigen::Isometry3d::Identity();
+  s->t0_ns_ = 0;  // stored keyframe stamps are seconds since the epoch
+  absl::StatusOr<std::unique_ptr<vision::OrbExtractor>> extractor =
+      vision::CreateOrbExtractor(options.orb);
+  if (!extractor.ok()) return extractor.status();
+  s->query_extractor_ = *std::move(extractor);
+  absl::StatusOr<std::unique_ptr<vslam::VisualOdometry>> vo =
+      vslam::VisualOdometry::Create(options, **map);
+  if (!vo.ok()) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "session.camera: cannot localize in the stored visual map: ", vo.status().message()));
+  }
+  s->vo_ = *std::move(vo);
+  // The stored ids are the session's ids; nothing is left to store.
+  for (const auto& [id, kf] : s->vo_->map().keyframes()) {
+    s->keyframe_ids_[id] = id;
+    s->stored_keyframes_.insert(id);
+  }
+  for (const auto& [id, p] : s->vo_->map().points()) {
+    s->point_ids_[id] = id;
+    s->stored_points_.insert(id);
+  }
+  return s;
+}
+
 int64_t CameraStream::SessionKeyframeId(int64_t vslam_id) const {
   auto it = keyframe_ids_.find(vslam_id);
   return it == keyframe_ids_.end() ? 0 : it->second;
@@ -208,22 +261,34 @@ absl::StatusOr<PlaceQueryResult> CameraStream::RecognizePlace(const cv::Mat& gre
 
 VisualMapExport CameraStream::Export() {
   VisualMapExport out;
-  if (!T_map_vmap_) return out;
+  if (!T_map_vmap_ || localization_) return out;
   const vslam::Map& map = vo_->map();
-  for (const auto& [id, kf] : map.keyframes()) {
-    const int64_t sid = SessionKeyframeId(id);
+  // Point ids first: the keyframes' features refer to them.
+  for (const auto& [id, p] : map.points()) {
+    if (p.p_w.allFinite() && !point_ids_.count(id)) point_ids_.emplace(id, next_point_id_++);
+  }
+  // vslam::ExportMapData: the keyframes as they are stored (keypoints in raw
+  // pixels, descriptors, associations).
+  for (vslam::StoredKeyFrame& kf : vslam::ExportMapData(map).keyframes) {
+    const int64_t sid = SessionKeyframeId(kf.id);
     if (sid == 0 || stored_keyframes_.count(sid)) continue;
     VisualMapExport::Keyframe k;
     k.id = sid;
     k.stamp_ns = t0_ns_ + static_cast<int64_t>(std::llround(kf.stamp_s * 1e9));
     k.T_map_camera = *T_map_vmap_ * kf.T_cw.inverse();
-    k.bow = kf.bow;
+    k.bow = map.keyframe(kf.id)->bow;
+    k.keypoints = std::move(kf.keypoints);
+    k.descriptors = kf.descriptors;
+    k.map_point_ids.reserve(kf.map_points.size());
+    for (int64_t pid : kf.map_points) {
+      auto it = pid >= 0 ? point_ids_.find(pid) : point_ids_.end();
+      k.map_point_ids.push_back(it == point_ids_.end() ? 0 : it->second);
+    }
     out.keyframes.push_back(std::move(k));
   }
   for (const auto& [id, p] : map.points()) {
     if (!p.p_w.allFinite()) continue;
     auto it = point_ids_.find(id);
-    if (it == point_ids_.end()) it = point_ids_.emplace(id, next_point_id_++).first;
     if (stored_points_.count(it->second)) continue;
     VisualMapExport::Point q;
     q.id = it->second;

@@ -18,6 +18,14 @@
 // an id in map-service. Map point ids are assigned at export, counting up
 // from the first id given to Create.
 //
+// Localization (CreateLocalization): the stored visual map (map-service's
+// keyframes with features and its points, in `map`) is rebuilt with
+// vslam::BuildMap and tracked by a VisualOdometry in localization_only
+// mode: `vmap` is then `map` itself (T_map_vmap = identity), the session's
+// ids are the stored ids, the odometry only predicts motion between frames
+// (its frame is unknown: the first poses come from relocalization), and
+// nothing is added to or changed in the map.
+//
 // Not thread-safe: SlamSession serialises the calls (its camera mutex).
 #pragma once
 
@@ -39,6 +47,7 @@
 #include "libs/vision/orb_extractor.h"
 #include "libs/vslam/camera.h"
 #include "libs/vslam/keyframe_policy.h"
+#include "libs/vslam/map_io.h"
 #include "libs/vslam/tracker.h"
 
 namespace signmap::slam_service {
@@ -93,6 +102,12 @@ struct VisualMapExport {
     int64_t stamp_ns = 0;
     Eigen::Isometry3d T_map_camera = Eigen::Isometry3d::Identity();
     bow::BowVector bow;  // empty without a vocabulary
+    // The keyframe's features: keypoints in raw pixels (octave, size,
+    // angle as extracted), descriptors (CV_8UC1, one 32-byte row per
+    // keypoint), and per keypoint the session id of its point (0 = none).
+    std::vector<cv::KeyPoint> keypoints;
+    cv::Mat descriptors;
+    std::vector<int64_t> map_point_ids;
   };
   struct Point {
     int64_t id = 0;
@@ -102,6 +117,7 @@ struct VisualMapExport {
   };
   std::vector<Keyframe> keyframes;  // by id
   std::vector<Point> points;        // by id
+  std::string camera_id;            // map-service Keyframe.camera_id; empty = unknown
 };
 
 struct PlaceCandidate {
@@ -127,6 +143,16 @@ class CameraStream {
       const CameraGeometry& camera, vslam::VisualOdometryOptions options,
       std::shared_ptr<const bow::Vocabulary> vocabulary, int64_t first_map_point_id);
 
+  // Localization on a stored visual map: `stored` in `map` (T_cw maps `map`
+  // into the camera; stamps in seconds since the Unix epoch; ids = the
+  // stored ids). INVALID_ARGUMENT for a bad camera; FAILED_PRECONDITION
+  // "session.camera: …" without a vocabulary (relocalization needs it),
+  // when `stored` has no keyframes, or for data vslam::BuildMap refuses
+  // (its message names the element: "keyframes[3].map_points[17]: …").
+  static absl::StatusOr<std::unique_ptr<CameraStream>> CreateLocalization(
+      const CameraGeometry& camera, vslam::VisualOdometryOptions options,
+      std::shared_ptr<const bow::Vocabulary> vocabulary, const vslam::MapData& stored);
+
   // One frame. `grey` is CV_8UC1 of the camera's size; `stamp_ns` strictly
   // after the previous frame's (checked by the caller, re-checked here);
   // `stamp_s` the same stamp in the session's relative seconds;
@@ -145,8 +171,12 @@ class CameraStream {
                                                   double min_score) const;
 
   // The current visual map minus what MarkStored recorded; assigns ids to
-  // points that have none yet (stable across calls).
+  // points that have none yet (stable across calls). Empty in localization.
   VisualMapExport Export();
+  // The tracker's map as stored data (vslam ids, its own frame `vmap`):
+  // lets tests check that localization leaves the map unchanged.
+  vslam::MapData MapSnapshot() const { return vslam::ExportMapData(vo_->map()); }
+  bool localization() const { return localization_; }
   // Records stored keyframes / points (by session id) so Export skips them.
   void MarkStored(const std::vector<int64_t>& keyframe_ids, const std::vector<int64_t>& point_ids);
 
@@ -170,7 +200,9 @@ class CameraStream {
   std::unique_ptr<vslam::VisualOdometry> vo_;
   std::unique_ptr<vision::OrbExtractor> query_extractor_;  // place recognition
   std::optional<vslam::PinholeCamera> pinhole_;
-  std::optional<Eigen::Isometry3d> T_map_vmap_;  // set at the first frame
+  // Set at the first frame (identity from the start in localization).
+  std::optional<Eigen::Isometry3d> T_map_vmap_;
+  bool localization_ = false;
   int64_t t0_ns_ = 0;
   std::optional<int64_t> last_stamp_ns_;
   std::vector<CameraTrajectoryEntry> trajectory_;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
+#include <unordered_set>
 
 #include "absl/strings/str_cat.h"
 #include "services/slam/conversions.h"
@@ -13,6 +15,38 @@ absl::Status FromGrpc(const grpc::Status& s, const std::string& call) {
   if (s.ok()) return absl::OkStatus();
   return absl::Status(static_cast<absl::StatusCode>(s.error_code()),
                       absl::StrCat("map-service ", call, ": ", s.error_message()));
+}
+
+// One exported keyframe with its features, keypoint by keypoint.
+void VisualKeyframeToProto(const VisualMapExport::Keyframe& k, const std::string& camera_id,
+                           v1::Keyframe* out) {
+  out->set_keyframe_id(k.id);
+  *out->mutable_stamp() = StampToProto(k.stamp_ns);
+  Pose3ToProto(k.T_map_camera, out->mutable_pose());
+  for (const bow::BowEntry& e : k.bow) {
+    v1::BowEntry* b = out->add_bow_vector();
+    b->set_word_id(e.word);
+    b->set_weight(e.weight);
+  }
+  out->set_camera_id(camera_id);
+  const bool descriptors_ok = k.descriptors.type() == CV_8UC1 && k.descriptors.cols == 32 &&
+                              static_cast<size_t>(k.descriptors.rows) == k.keypoints.size() &&
+                              k.map_point_ids.size() == k.keypoints.size();
+  if (!descriptors_ok) return;  // never from CameraStream::Export; stored without features
+  out->mutable_features()->Reserve(static_cast<int>(k.keypoints.size()));
+  for (size_t i = 0; i < k.keypoints.size(); ++i) {
+    const cv::KeyPoint& kp = k.keypoints[i];
+    v1::KeyframeFeature* f = out->add_features();
+    f->set_x_px(kp.pt.x);
+    f->set_y_px(kp.pt.y);
+    f->set_octave(kp.octave);
+    f->set_size_px(kp.size);
+    f->set_angle_deg(kp.angle);
+    f->set_feature_descriptor(
+        std::string(reinterpret_cast<const char*>(k.descriptors.ptr<uint8_t>(static_cast<int>(i))),
+                    32));
+    f->set_map_point_id(k.map_point_ids[i]);
+  }
 }
 
 }  // namespace
@@ -110,25 +144,23 @@ absl::Status MapClient::PutVisualMap(
         on_stored) {
   batch_size = std::max<size_t>(1, batch_size);
   const std::vector<VisualMapExport::Keyframe>& kfs = visual_map.keyframes;
-  for (size_t begin = 0; begin < kfs.size(); begin += batch_size) {
-    const size_t end = std::min(kfs.size(), begin + batch_size);
+  for (size_t begin = 0; begin < kfs.size();) {
     v1::BatchCreateKeyframesRequest request;
     request.set_parent(absl::StrCat("maps/", map_id));
+    std::vector<int64_t> ids;
+    size_t bytes = 0, end = begin;
+    for (; end < kfs.size() && end - begin < batch_size; ++end) {
+      v1::Keyframe kf;
+      VisualKeyframeToProto(kfs[end], visual_map.camera_id, &kf);
+      const size_t size = kf.ByteSizeLong();
+      if (end > begin && bytes + size > kMaxKeyframeBatchBytes) break;
+      bytes += size;
+      *request.add_keyframes() = std::move(kf);
+      ids.push_back(kfs[end].id);
+    }
     request.set_request_id(
         absl::StrCat(request_id_prefix, "-vkf-", kfs[begin].id, "-", kfs[end - 1].id));
-    std::vector<int64_t> ids;
-    for (size_t i = begin; i < end; ++i) {
-      v1::Keyframe* kf = request.add_keyframes();
-      kf->set_keyframe_id(kfs[i].id);
-      *kf->mutable_stamp() = StampToProto(kfs[i].stamp_ns);
-      Pose3ToProto(kfs[i].T_map_camera, kf->mutable_pose());
-      for (const bow::BowEntry& e : kfs[i].bow) {
-        v1::BowEntry* b = kf->add_bow_vector();
-        b->set_word_id(e.word);
-        b->set_weight(e.weight);
-      }
-      ids.push_back(kfs[i].id);
-    }
+    begin = end;
     grpc::ClientContext context;
     SetDeadline(&context);
     v1::BatchCreateKeyframesResponse response;
@@ -162,6 +194,84 @@ absl::Status MapClient::PutVisualMap(
     on_stored({}, ids);
   }
   return absl::OkStatus();
+}
+
+absl::StatusOr<MapClient::LoadedVisualMap> MapClient::LoadVisualMap(const std::string& map_id) {
+  LoadedVisualMap out;
+  const std::string parent = absl::StrCat("maps/", map_id);
+  // Points first: the keyframes' features link to them.
+  std::string token;
+  do {
+    v1::ListMapPointsRequest request;
+    request.set_parent(parent);
+    request.set_page_size(1000);
+    request.set_page_token(token);
+    v1::ListMapPointsResponse response;
+    grpc::ClientContext context;
+    SetDeadline(&context);
+    const grpc::Status s = stub_->ListMapPoints(&context, request, &response);
+    if (!s.ok()) return FromGrpc(s, absl::StrCat("ListMapPoints(", parent, ")"));
+    for (const v1::MapPoint& p : response.map_points()) {
+      ++out.listed_points;
+      if (p.feature_descriptor().size() != 32) continue;  // cannot be matched
+      vslam::StoredMapPoint q;
+      q.id = p.map_point_id();
+      q.p_w = {p.position().x_m(), p.position().y_m(), p.position().z_m()};
+      q.descriptor = cv::Mat(1, 32, CV_8UC1);
+      std::memcpy(q.descriptor.data, p.feature_descriptor().data(), 32);
+      out.data.points.push_back(std::move(q));
+    }
+    token = response.next_page_token();
+  } while (!token.empty());
+  std::unordered_set<int64_t> point_ids;
+  for (const vslam::StoredMapPoint& p : out.data.points) point_ids.insert(p.id);
+
+  do {
+    v1::ListKeyframesRequest request;
+    request.set_parent(parent);
+    request.set_page_size(50);
+    request.set_page_token(token);
+    v1::ListKeyframesResponse response;
+    grpc::ClientContext context;
+    SetDeadline(&context);
+    const grpc::Status s = stub_->ListKeyframes(&context, request, &response);
+    if (!s.ok()) return FromGrpc(s, absl::StrCat("ListKeyframes(", parent, ")"));
+    for (const v1::Keyframe& k : response.keyframes()) {
+      ++out.listed_keyframes;
+      if (k.features().empty()) continue;  // a laser keyframe (or one without features)
+      const std::string where = absl::StrCat(parent, "/keyframes/", k.keyframe_id());
+      absl::StatusOr<Eigen::Isometry3d> T_map_camera = Pose3FromProto(k.pose(), "pose");
+      if (!T_map_camera.ok()) {
+        return absl::FailedPreconditionError(
+            absl::StrCat("map-service returned ", where, ": ", T_map_camera.status().message()));
+      }
+      vslam::StoredKeyFrame kf;
+      kf.id = k.keyframe_id();
+      kf.stamp_s = static_cast<double>(k.stamp().seconds()) + 1e-9 * k.stamp().nanos();
+      kf.T_cw = T_map_camera->inverse();
+      const int n = k.features_size();
+      kf.keypoints.reserve(n);
+      kf.descriptors = cv::Mat(n, 32, CV_8UC1);
+      kf.map_points.reserve(n);
+      for (int i = 0; i < n; ++i) {
+        const v1::KeyframeFeature& f = k.features(i);
+        if (f.feature_descriptor().size() != 32) {
+          return absl::FailedPreconditionError(absl::StrCat(
+              "map-service returned ", where, " with features[", i, "].feature_descriptor of ",
+              f.feature_descriptor().size(), " bytes"));
+        }
+        kf.keypoints.emplace_back(f.x_px(), f.y_px(), f.size_px(), f.angle_deg(), 0.0f,
+                                  f.octave());
+        std::memcpy(kf.descriptors.ptr<uint8_t>(i), f.feature_descriptor().data(), 32);
+        const bool linked = f.map_point_id() > 0 && point_ids.count(f.map_point_id()) > 0;
+        if (f.map_point_id() > 0 && !linked) ++out.dropped_links;
+        kf.map_points.push_back(linked ? f.map_point_id() : -1);
+      }
+      out.data.keyframes.push_back(std::move(kf));
+    }
+    token = response.next_page_token();
+  } while (!token.empty());
+  return out;
 }
 
 }  // namespace signmap::slam_service

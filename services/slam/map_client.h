@@ -1,7 +1,7 @@
 // MapClient — what the slam-service needs from map-service, over the
 // generated signmap.v1.MapService stub: make sure a map exists, load its
 // latest grid, store a grid version, laser and visual keyframes and map
-// points. Every call has a
+// points, and load the visual map back for localization. Every call has a
 // deadline; errors keep map-service's status code and name the call
 // ("map-service GetOccupancyGrid(maps/x): …").
 //
@@ -18,6 +18,7 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "libs/datasets/occupancy_map_io.h"
+#include "libs/vslam/map_io.h"
 #include "services/slam/slam_session.h"
 #include "signmap/v1/map_service.grpc.pb.h"
 
@@ -53,9 +54,11 @@ class MapClient {
   absl::Status PutKeyframes(const std::string& map_id, const std::string& request_id_prefix,
                             const std::vector<TrajectoryEntry>& keyframes);
 
-  // Visual keyframes (pose T_map_camera, BoW vector) with BatchCreateKeyframes
-  // and map points with BatchCreateMapPoints, in batches of at most
-  // `batch_size`, request ids "<prefix>-vkf-<first>-<last>" and
+  // Visual keyframes (pose T_map_camera, BoW vector, features: keypoints,
+  // descriptors, point ids) with BatchCreateKeyframes and map points with
+  // BatchCreateMapPoints, in batches of at most `batch_size` (keyframe
+  // batches also below kMaxKeyframeBatchBytes), request ids
+  // "<prefix>-vkf-<first>-<last>" and
   // "<prefix>-mp-<first>-<last>". `on_stored` is called after every
   // successful batch with its keyframe ids and point ids (so a retry can
   // skip them). Returns after the first failing batch with its status.
@@ -64,6 +67,26 @@ class MapClient {
       const VisualMapExport& visual_map, size_t batch_size,
       const std::function<void(const std::vector<int64_t>&, const std::vector<int64_t>&)>&
           on_stored);
+
+  // Encoded size a keyframe batch stays under (gRPC's default receive limit
+  // is 4 MB; a keyframe with 1,000 features is ~60 kB).
+  static constexpr size_t kMaxKeyframeBatchBytes = 3 << 20;
+
+  // The visual map stored in `map_id`, for a LOCALIZATION session: every
+  // keyframe with features (ListKeyframes; laser keyframes have none and are
+  // skipped) and every point with a 32-byte descriptor (ListMapPoints), as
+  // vslam::MapData in `map` (T_cw = T_map_camera⁻¹, stamps in seconds since
+  // the epoch, ids as stored). A feature's link to a point that is not
+  // loaded becomes "none" (counted in dropped_links). Errors keep
+  // map-service's code (NOT_FOUND for an unknown map); a stored keyframe
+  // whose features are inconsistent is FAILED_PRECONDITION naming it.
+  struct LoadedVisualMap {
+    vslam::MapData data;
+    int64_t listed_keyframes = 0;  // all keyframes, laser ones included
+    int64_t listed_points = 0;
+    int64_t dropped_links = 0;
+  };
+  absl::StatusOr<LoadedVisualMap> LoadVisualMap(const std::string& map_id);
 
  private:
   void SetDeadline(grpc::ClientContext* context) const;

@@ -199,9 +199,27 @@ grpc::Status SlamServiceImpl::CreateSession(grpc::ServerContext*,
                           : absl::StatusOr<std::unique_ptr<SlamSession>>(counts.status());
   } else {
     absl::StatusOr<MapClient::LoadedGrid> grid = map_client_->LoadGrid(config->map_id);
-    session = grid.ok() ? SlamSession::CreateLocalization(*config, options_.session, grid->grid,
-                                                          grid->version)
-                        : absl::StatusOr<std::unique_ptr<SlamSession>>(grid.status());
+    // With a camera: the stored visual map too (CreateLocalization refuses an
+    // empty one with FAILED_PRECONDITION naming session.camera).
+    absl::StatusOr<MapClient::LoadedVisualMap> visual = MapClient::LoadedVisualMap{};
+    if (grid.ok() && config->camera) visual = map_client_->LoadVisualMap(config->map_id);
+    if (!grid.ok()) {
+      session = grid.status();
+    } else if (!visual.ok()) {
+      session = visual.status();
+    } else {
+      session = SlamSession::CreateLocalization(*config, options_.session, grid->grid,
+                                                grid->version,
+                                                config->camera ? &visual->data : nullptr);
+      if (session.ok() && config->camera) {
+        logger_->Info("visual map loaded",
+                      {{"session", config->session_id},
+                       {"map", config->map_id},
+                       {"keyframes", absl::StrCat(visual->data.keyframes.size())},
+                       {"map_points", absl::StrCat(visual->data.points.size())},
+                       {"dropped_links", absl::StrCat(visual->dropped_links)}});
+      }
+    }
   }
   absl::MutexLock lock(&mu_);
   pending_.erase(config->session_id);
@@ -258,7 +276,8 @@ absl::Status SlamServiceImpl::Persist(SlamSession* session, bool include_visual)
   absl::MutexLock lock(&persist_mu_);
   const SessionConfig& c = session->config();
   if (include_visual && session->has_camera()) {
-    const VisualMapExport visual = session->PendingVisualMap();
+    VisualMapExport visual = session->PendingVisualMap();
+    visual.camera_id = c.robot_id + "/camera";
     if (absl::Status s = map_client_->PutVisualMap(
             c.map_id, "slam-" + c.session_id, visual,
             static_cast<size_t>(options_.visual_batch_size),

@@ -104,7 +104,8 @@ absl::StatusOr<std::unique_ptr<SlamSession>> SlamSession::CreateMapping(
     return absl::InvalidArgumentError("first_map_point_id: must be > 0");
   }
   std::unique_ptr<SlamSession> s(new SlamSession(config, options));
-  if (absl::Status st = s->Init(first_keyframe_id, first_map_point_id, nullptr, 0); !st.ok()) {
+  if (absl::Status st = s->Init(first_keyframe_id, first_map_point_id, nullptr, 0, nullptr);
+      !st.ok()) {
     return st;
   }
   return s;
@@ -112,22 +113,38 @@ absl::StatusOr<std::unique_ptr<SlamSession>> SlamSession::CreateMapping(
 
 absl::StatusOr<std::unique_ptr<SlamSession>> SlamSession::CreateLocalization(
     const SessionConfig& config, const SessionOptions& options, const datasets::OccupancyGrid& map,
-    int64_t map_version) {
+    int64_t map_version, const vslam::MapData* visual_map) {
   std::unique_ptr<SlamSession> s(new SlamSession(config, options));
-  if (absl::Status st = s->Init(1, 1, &map, map_version); !st.ok()) return st;
+  if (absl::Status st = s->Init(1, 1, &map, map_version, visual_map); !st.ok()) return st;
   return s;
 }
 
 absl::Status SlamSession::Init(int64_t first_keyframe_id, int64_t first_map_point_id,
-                               const datasets::OccupancyGrid* map, int64_t map_version) {
+                               const datasets::OccupancyGrid* map, int64_t map_version,
+                               const vslam::MapData* visual_map) {
   if (absl::Status s = config_.laser.Validate(); !s.ok()) return s;
   if (absl::Status s = options_.Validate(); !s.ok()) return s;
   if (config_.camera) {
     absl::MutexLock cam_lock(&cam_mu_);
-    absl::StatusOr<std::unique_ptr<CameraStream>> camera = CameraStream::Create(
-        *config_.camera, options_.visual, options_.visual.vocabulary, first_map_point_id);
+    absl::StatusOr<std::unique_ptr<CameraStream>> camera;
+    if (config_.mode == SessionMode::kLocalization) {
+      if (visual_map == nullptr || visual_map->keyframes.empty()) {
+        return absl::FailedPreconditionError(
+            absl::StrCat("session.camera: map '", config_.map_id,
+                         "' has no visual keyframes with features to localize the camera in "
+                         "(map it with a camera in a MAPPING session first, or leave "
+                         "session.camera unset for laser-only localization)"));
+      }
+      camera = CameraStream::CreateLocalization(*config_.camera, options_.visual,
+                                                options_.visual.vocabulary, *visual_map);
+    } else {
+      camera = CameraStream::Create(*config_.camera, options_.visual, options_.visual.vocabulary,
+                                    first_map_point_id);
+    }
     if (!camera.ok()) return camera.status();
     camera_ = *std::move(camera);
+    absl::MutexLock lock(&mu_);
+    UpdateCameraSnapshot();  // a loaded visual map is counted from the start
   }
   absl::MutexLock lock(&mu_);
   absl::StatusOr<laser::CorridorTracker> tracker = laser::CorridorTracker::Create(options_.tracker);

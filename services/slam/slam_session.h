@@ -189,10 +189,15 @@ class SlamSession {
       const SessionConfig& config, const SessionOptions& options, int64_t first_keyframe_id,
       int64_t first_map_point_id = 1);
   // LOCALIZATION against `map` (version `map_version`), starting at
-  // config.initial_T_map_base. Errors of LaserLocalizer::Create.
+  // config.initial_T_map_base. Errors of LaserLocalizer::Create. With a
+  // camera, `visual_map` is the stored visual map the camera localizes in
+  // (CameraStream::CreateLocalization; in `map`, stored ids): required —
+  // FAILED_PRECONDITION "session.camera: …" when null or empty, or without
+  // options.visual.vocabulary. It is never changed.
   static absl::StatusOr<std::unique_ptr<SlamSession>> CreateLocalization(
       const SessionConfig& config, const SessionOptions& options,
-      const datasets::OccupancyGrid& map, int64_t map_version);
+      const datasets::OccupancyGrid& map, int64_t map_version,
+      const vslam::MapData* visual_map = nullptr);
 
   // See the file comment. INVALID_ARGUMENT naming the field ("odometry.…").
   absl::Status AddOdometry(const OdometryInput& odometry);
@@ -217,6 +222,9 @@ class SlamSession {
   void MarkVisualStored(const std::vector<int64_t>& keyframe_ids,
                         const std::vector<int64_t>& point_ids);
   bool has_camera() const { return config_.camera.has_value(); }
+  // The camera tracker's map as stored data (CameraStream::MapSnapshot);
+  // empty without a camera.
+  vslam::MapData VisualMapSnapshot() const;
 
   // Closes the corridor tracker's open door tracks (end of a stream) and
   // returns the events among them, in the map frame.
@@ -254,7 +262,8 @@ class SlamSession {
   SlamSession(const SessionConfig& config, const SessionOptions& options)
       : config_(config), options_(options) {}
   absl::Status Init(int64_t first_keyframe_id, int64_t first_map_point_id,
-                    const datasets::OccupancyGrid* map, int64_t map_version);
+                    const datasets::OccupancyGrid* map, int64_t map_version,
+                    const vslam::MapData* visual_map);
   // T_odom_base at `stamp_ns`, from the buffer; errors name `field`.
   absl::StatusOr<Pose2D> OdometryAt(int64_t stamp_ns, const std::string& field = "scan.stamp") const
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);

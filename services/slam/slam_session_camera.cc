@@ -114,6 +114,12 @@ VisualMapExport SlamSession::PendingVisualMap() {
   return camera_->Export();
 }
 
+vslam::MapData SlamSession::VisualMapSnapshot() const {
+  absl::MutexLock cam_lock(&cam_mu_);
+  if (!camera_) return {};
+  return camera_->MapSnapshot();
+}
+
 void SlamSession::MarkVisualStored(const std::vector<int64_t>& keyframe_ids,
                                    const std::vector<int64_t>& point_ids) {
   absl::MutexLock cam_lock(&cam_mu_);

@@ -1,6 +1,7 @@
 // SlamSession without gRPC: the odometry prior at a scan's stamp
 // (interpolation, extrapolation with the twist, limits), input checks that
-// leave the state unchanged, and keyframe spacing on a hotel5 drive.
+// leave the state unchanged, keyframe spacing on a hotel5 drive, and the
+// refusals of camera localization without a usable stored visual map.
 #include "services/slam/slam_session.h"
 
 #include <gmock/gmock.h>
@@ -11,6 +12,7 @@
 #include "libs/laser/laser_test_util.h"
 #include "libs/sim/builtin_worlds.h"
 #include "libs/sim/laser.h"
+#include "libs/vslam/keyframe_bow.h"
 
 namespace signmap::slam_service {
 namespace {
@@ -136,6 +138,68 @@ TEST_F(SlamSessionTest, KeyframesAreSpacedAlongAHotel5Drive) {
   session_->MarkStored(1, pending.keyframes_end);
   EXPECT_TRUE(session_->Pending().keyframes.empty());
   EXPECT_EQ(session_->State().grid_version, 1);
+}
+
+// LOCALIZATION with a camera needs a usable stored visual map and a BoW
+// vocabulary; each refusal is FAILED_PRECONDITION naming session.camera.
+TEST_F(SlamSessionTest, CameraLocalizationRefusesAMissingOrUnusableVisualMap) {
+  SessionConfig config = config_;
+  config.mode = SessionMode::kLocalization;
+  config.initial_T_map_base = world_.start;
+  CameraGeometry camera;
+  camera.intrinsics.width_px = 640;
+  camera.intrinsics.height_px = 480;
+  camera.intrinsics.fx = camera.intrinsics.fy = 525;
+  camera.intrinsics.cx = 319.5;
+  camera.intrinsics.cy = 239.5;
+  config.camera = camera;
+  datasets::OccupancyGrid grid;
+  grid.width = grid.height = 200;
+  grid.resolution_m = 0.05;
+  grid.origin = {world_.start.x_m - 5, world_.start.y_m - 5, 0};
+  grid.cells.assign(200 * 200, 0);
+  for (int col = 0; col < 200; ++col) grid.cells[150 * 200 + col] = 100;  // a wall
+  // One keyframe of three features whose second links to a point that is
+  // not in the map.
+  vslam::MapData data;
+  vslam::StoredKeyFrame kf;
+  kf.id = 4;
+  for (int i = 0; i < 3; ++i) kf.keypoints.emplace_back(100.0f + 10 * i, 200.0f, 31.0f, 0.0f, 0, 0);
+  kf.descriptors = cv::Mat(3, 32, CV_8UC1, cv::Scalar(7));
+  kf.map_points = {-1, 99, -1};
+  data.keyframes.push_back(kf);
+
+  const auto expect_refused = [&](const SessionOptions& options, const vslam::MapData* map,
+                                  const std::string& prefix) {
+    absl::StatusOr<std::unique_ptr<SlamSession>> s =
+        SlamSession::CreateLocalization(config, options, grid, 1, map);
+    ASSERT_FALSE(s.ok()) << prefix;
+    EXPECT_EQ(s.status().code(), absl::StatusCode::kFailedPrecondition) << s.status();
+    EXPECT_THAT(std::string(s.status().message()), ::testing::StartsWith(prefix));
+  };
+  SessionOptions with_vocabulary;
+  absl::StatusOr<std::string> path = vslam::SimVocabularyPath(SIGNMAP_SOURCE_DIR);
+  if (path.ok()) {
+    absl::StatusOr<std::shared_ptr<const bow::Vocabulary>> v = vslam::LoadVocabularyFile(*path);
+    ASSERT_TRUE(v.ok()) << v.status();
+    with_vocabulary.visual.vocabulary = *v;
+  }
+  expect_refused(with_vocabulary, nullptr, "session.camera: map 'm' has no visual keyframes");
+  vslam::MapData empty;
+  expect_refused(with_vocabulary, &empty, "session.camera: map 'm' has no visual keyframes");
+  expect_refused(SessionOptions{}, &data,
+                 "session.camera: localization on a visual map needs the server's BoW vocabulary");
+  if (with_vocabulary.visual.vocabulary == nullptr) {
+    GTEST_SKIP() << "no simulator vocabulary (SIGNMAP_SOURCE_DIR): " << path.status();
+  }
+  expect_refused(with_vocabulary, &data,
+                 "session.camera: the stored visual map is unusable: keyframes[0].map_points[1]: "
+                 "unknown point 99");
+  // Without a camera the same session is laser-only and fine.
+  config.camera.reset();
+  const absl::Status laser_only =
+      SlamSession::CreateLocalization(config, {}, grid, 1, nullptr).status();
+  EXPECT_TRUE(laser_only.ok()) << laser_only;
 }
 
 }  // namespace
