@@ -63,6 +63,15 @@ absl::Status ValidateProblem(const BaProblem& p) {
     RETURN_IF_ERROR(internal::CheckPose(pr.T_cw, f + ".T_cw"));
     RETURN_IF_ERROR(internal::CheckInformation(pr.information, f + ".information"));
   }
+  for (size_t i = 0; i < p.relative_poses.size(); ++i) {
+    const BaRelativePose& rp = p.relative_poses[i];
+    const std::string f = Idx("relative_poses", i);
+    RETURN_IF_ERROR(CheckIndex(rp.pose_a, p.poses.size(), f + ".pose_a"));
+    RETURN_IF_ERROR(CheckIndex(rp.pose_b, p.poses.size(), f + ".pose_b"));
+    if (rp.pose_a == rp.pose_b) return absl::InvalidArgumentError(f + ".pose_b: same as pose_a");
+    RETURN_IF_ERROR(internal::CheckPose(rp.T_ab, f + ".T_ab"));
+    RETURN_IF_ERROR(internal::CheckInformation(rp.information, f + ".information"));
+  }
   bool gauge = !p.pose_priors.empty();
   for (const BaPose& pose : p.poses) gauge = gauge || pose.fixed;
   int fixed_points = 0;
@@ -96,6 +105,37 @@ struct PosePriorError {
   }
   Eigen::Matrix3d R_prior_t;
   Eigen::Vector3d t_prior;
+  Eigen::Matrix<double, 6, 6> sqrt_information;
+};
+
+// Relative pose: E = T_ab⁻¹ · T_cw_a · T_cw_b⁻¹ → [angle-axis(R_E); t_E],
+// whitened. Parameters: pose a (6), pose b (6).
+struct RelativePoseError {
+  RelativePoseError(const Eigen::Isometry3d& T_ab, const Eigen::Matrix<double, 6, 6>& information)
+      : R_ba(T_ab.linear().transpose()), t_ab(T_ab.translation()) {
+    sqrt_information = information.llt().matrixL().transpose();
+  }
+  template <typename T>
+  bool operator()(const T* pose_a, const T* pose_b, T* residual) const {
+    T Ra[9], Rb[9];
+    ceres::AngleAxisToRotationMatrix(pose_a, Ra);  // column-major
+    ceres::AngleAxisToRotationMatrix(pose_b, Rb);
+    Eigen::Map<const Eigen::Matrix<T, 3, 3>> Ram(Ra), Rbm(Rb);
+    const Eigen::Matrix<T, 3, 1> ta(pose_a[3], pose_a[4], pose_a[5]);
+    const Eigen::Matrix<T, 3, 1> tb(pose_b[3], pose_b[4], pose_b[5]);
+    // T_cw_a · T_cw_b⁻¹ = [Ra Rbᵀ, ta − Ra Rbᵀ tb]; E = [R_ba R, R_ba (t − t_ab)].
+    const Eigen::Matrix<T, 3, 3> R = Ram * Rbm.transpose();
+    const Eigen::Matrix<T, 3, 1> t = ta - R * tb;
+    const Eigen::Matrix<T, 3, 3> RE = R_ba.cast<T>() * R;
+    Eigen::Matrix<T, 6, 1> e;
+    ceres::RotationMatrixToAngleAxis(RE.data(), e.data());
+    e.template tail<3>() = R_ba.cast<T>() * (t - t_ab.cast<T>());
+    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(residual);
+    r = sqrt_information.cast<T>() * e;
+    return true;
+  }
+  Eigen::Matrix3d R_ba;
+  Eigen::Vector3d t_ab;
   Eigen::Matrix<double, 6, 6> sqrt_information;
 };
 
@@ -163,6 +203,18 @@ absl::StatusOr<BaSummary> BundleAdjust(BaProblem& problem, const BaOptions& opti
       ceres_problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<PosePriorError, 6, 6>(new PosePriorError(pr.T_cw, pr.information)),
           nullptr, poses[pr.pose].data());
+    }
+    // Relative poses: a pose seen by no observation enters only when it is
+    // fixed (it then anchors the other one).
+    for (const BaRelativePose& rp : problem.relative_poses) {
+      const bool a_ok = pose_used[rp.pose_a] || problem.poses[rp.pose_a].fixed;
+      const bool b_ok = pose_used[rp.pose_b] || problem.poses[rp.pose_b].fixed;
+      if (!a_ok || !b_ok || (!pose_used[rp.pose_a] && !pose_used[rp.pose_b])) continue;
+      ceres_problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<RelativePoseError, 6, 6, 6>(
+              new RelativePoseError(rp.T_ab, rp.information)),
+          nullptr, poses[rp.pose_a].data(), poses[rp.pose_b].data());
+      pose_used[rp.pose_a] = pose_used[rp.pose_b] = true;
     }
     int free_poses = 0;
     for (size_t i = 0; i < poses.size(); ++i) {

@@ -63,12 +63,26 @@ struct BaPosePrior {
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Identity();
 };
 
+// A relative-pose measurement between two poses, e.g. the wheel-odometry
+// increment between consecutive keyframes (metric, no visual scale drift).
+// T_ab is pose b's camera frame in pose a's camera frame (T_ca_cb); the
+// estimate is T_cw_a · T_cw_b⁻¹. The error is E = T_ab⁻¹ · T_cw_a · T_cw_b⁻¹,
+// residual [angle-axis of R_E (rad); t_E (m)] (in frame b) weighted by
+// `information` (order: rotation xyz, translation xyz; symmetric positive
+// definite). Either pose may be fixed.
+struct BaRelativePose {
+  int pose_a = 0, pose_b = 0;
+  Eigen::Isometry3d T_ab = Eigen::Isometry3d::Identity();
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Identity();
+};
+
 struct BaProblem {
   BaCamera camera;
   std::vector<BaPose> poses;
   std::vector<BaPoint> points;
   std::vector<BaObservation> observations;
   std::vector<BaPosePrior> pose_priors;  // optional
+  std::vector<BaRelativePose> relative_poses;  // optional
 };
 
 struct BaOptions {

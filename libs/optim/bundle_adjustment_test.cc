@@ -178,6 +178,49 @@ TEST(BundleAdjustTest, PosePriorFixesTheGauge) {
   EXPECT_LT(CentreErrorM(scene.problem.poses[0].T_cw, scene.true_T_cw[0]), 0.005);
 }
 
+// Relative-pose factors (odometry increments) between consecutive cameras
+// fix the metric scale that one fixed camera leaves free: measured at the
+// truth, they bring every camera back within 1 cm / 0.1°.
+TEST(BundleAdjustTest, RelativePosesFixTheScale) {
+  testing::CorridorSceneOptions o;
+  o.fixed_poses = {0};
+  CorridorScene scene = MakeCorridorScene(o);
+  for (int i = 0; i + 1 < static_cast<int>(scene.true_T_cw.size()); ++i) {
+    BaRelativePose rp;
+    rp.pose_a = i;
+    rp.pose_b = i + 1;
+    rp.T_ab = scene.true_T_cw[i] * scene.true_T_cw[i + 1].inverse();
+    rp.information.diagonal() << 1e4, 1e4, 1e4, 1e4, 1e4, 1e4;  // 10 mrad, 1 cm
+    scene.problem.relative_poses.push_back(rp);
+  }
+  auto summary = BundleAdjust(scene.problem);
+  ASSERT_TRUE(summary.ok()) << summary.status();
+  EXPECT_LT(Errors(scene).rms_centre_m, 0.01);
+  EXPECT_LT(Errors(scene).max_rot_rad, 0.1 * kDeg);
+  EXPECT_LT(CentreErrorM(scene.problem.poses[9].T_cw, scene.true_T_cw[9]), 0.01);
+}
+
+// A wrong odometry increment pulls the free camera: with a 0.3 m error on the
+// last increment and a strong weight, camera 9 ends up clearly off the truth
+// (the factor is really in the problem and really weighted).
+TEST(BundleAdjustTest, RelativePoseWeightMatters) {
+  CorridorScene scene = MakeCorridorScene();  // cameras 0 and 9 fixed
+  scene.problem.poses[9].fixed = false;
+  scene.problem.poses[8].fixed = true;
+  scene.problem.poses[8].T_cw = scene.true_T_cw[8];
+  BaRelativePose rp;
+  rp.pose_a = 8;
+  rp.pose_b = 9;
+  Eigen::Isometry3d wrong = scene.true_T_cw[8] * scene.true_T_cw[9].inverse();
+  wrong.translation().x() += 0.3;
+  rp.T_ab = wrong;
+  rp.information.diagonal() << 1e8, 1e8, 1e8, 1e8, 1e8, 1e8;
+  scene.problem.relative_poses.push_back(rp);
+  auto summary = BundleAdjust(scene.problem);
+  ASSERT_TRUE(summary.ok()) << summary.status();
+  EXPECT_GT(CentreErrorM(scene.problem.poses[9].T_cw, scene.true_T_cw[9]), 0.2);
+}
+
 TEST(BundleAdjustTest, RejectsBadInputNamingTheField) {
   const CorridorScene good = MakeCorridorScene();
   {
@@ -230,6 +273,21 @@ TEST(BundleAdjustTest, RejectsBadInputNamingTheField) {
     BaProblem p = good.problem;
     p.pose_priors.push_back({0, Eigen::Isometry3d::Identity(), Eigen::Matrix<double, 6, 6>::Zero()});
     EXPECT_THAT(BundleAdjust(p).status().message(), HasSubstr("pose_priors[0].information: not positive definite"));
+  }
+  {
+    BaProblem p = good.problem;
+    p.relative_poses.push_back({0, 99, Eigen::Isometry3d::Identity(), Eigen::Matrix<double, 6, 6>::Identity()});
+    EXPECT_THAT(BundleAdjust(p).status().message(), HasSubstr("relative_poses[0].pose_b: 99 out of range"));
+  }
+  {
+    BaProblem p = good.problem;
+    p.relative_poses.push_back({1, 2, Eigen::Isometry3d::Identity(), Eigen::Matrix<double, 6, 6>::Zero()});
+    EXPECT_THAT(BundleAdjust(p).status().message(), HasSubstr("relative_poses[0].information: not positive definite"));
+  }
+  {
+    BaProblem p = good.problem;
+    p.relative_poses.push_back({3, 3, Eigen::Isometry3d::Identity(), Eigen::Matrix<double, 6, 6>::Identity()});
+    EXPECT_THAT(BundleAdjust(p).status().message(), HasSubstr("relative_poses[0].pose_b: same as pose_a"));
   }
   {
     BaProblem p = good.problem;

@@ -5,14 +5,23 @@
 //   signmap-eval-vslam [--world hotel5|office|loop|PATH] [--distance_m 20]
 //                      [--difficulty easy] [--rotation_aware 0|1] [--mu_deg 10]
 //                      [--orb iorb|gorb] [--visual_only 0|1] [--seed 1]
-//                      [--laps 1] [--loop_closing 0|1]
+//                      [--laps 1] [--loop_closing 0|1] [--dump PREFIX]
+//                      [--odometry_edges 0|1] [--planar_sigma_rad 0.003]
+//                      [--planar_sigma_m 0.01] [--odometry_prior_sigma 0.05]
+//                      [--odometry_noise_scale 1] [--global_ba ITERATIONS]
+//                      [--half_resolution 0|1] [--speed_m_s 0.5]
 //   signmap-eval-vslam --tum FOLDER [--start_frame 0] [--max_frames 0]
 //                      [--rotation_aware 0|1] [--mu_deg 10] [--orb iorb|gorb]
 //                      [--init_min_frames 5] [--kf_max_frames 10]
 // With --tum the tracker runs without odometry (visual_only) on the RGB
 // images with the freiburg1 calibration; ATE is Sim(3)-aligned.
+// --dump PREFIX writes TUM trajectories (camera in `map`, unaligned) for
+// error curves: PREFIX_{est,truth,odom}.txt (frames tracked OK) and
+// PREFIX_kf_{est,truth,odom}.txt (the final map's keyframes).
 #include <cstdio>
 #include <string>
+
+#include <Eigen/Geometry>
 
 #include "absl/strings/numbers.h"
 #include "libs/sim/recorder.h"
@@ -20,9 +29,25 @@
 #include "libs/vslam/keyframe_bow.h"
 #include "libs/vslam/tum_evaluation.h"
 
+namespace {
+
+bool WriteTum(const std::string& path, const signmap::trajectory_eval::Trajectory& t) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  for (size_t i = 0; i < t.size(); ++i) {
+    const Eigen::Vector3d p = t.poses[i].translation();
+    const Eigen::Quaterniond q(t.poses[i].linear());
+    std::fprintf(f, "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", t.stamps_s[i], p.x(), p.y(),
+                 p.z(), q.x(), q.y(), q.z(), q.w());
+  }
+  return std::fclose(f) == 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   signmap::vslam::SimEvalOptions o;
-  std::string tum, orb = "iorb";
+  std::string tum, orb = "iorb", dump;
   int start_frame = 0, max_frames = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
@@ -54,6 +79,44 @@ int main(int argc, char** argv) {
       ok = absl::SimpleAtoi(value, &start_frame);
     } else if (flag == "--max_frames") {
       ok = absl::SimpleAtoi(value, &max_frames);
+    } else if (flag == "--odometry_edges") {
+      o.vo.mapping.ba.odometry_edges = value == "1" || value == "true";
+    } else if (flag == "--planar_sigma_rad") {
+      ok = absl::SimpleAtod(value, &o.vo.mapping.ba.planar_sigma_rad);
+    } else if (flag == "--planar_sigma_m") {
+      ok = absl::SimpleAtod(value, &o.vo.mapping.ba.planar_sigma_m);
+    } else if (flag == "--odometry_prior_sigma") {
+      // Absolute odometry prior of local BA, the same σ for rad and m; 0 = off.
+      double sigma = 0;
+      ok = absl::SimpleAtod(value, &sigma);
+      o.vo.mapping.ba.odometry_prior_sigma_rad = o.vo.mapping.ba.odometry_prior_sigma_m = sigma;
+    } else if (flag == "--odometry_noise_scale") {
+      // Scales the variances of the odometry edges' noise model (local_ba.h).
+      double k = 1;
+      ok = absl::SimpleAtod(value, &k) && k > 0;
+      auto& n = o.vo.mapping.ba.odometry_noise;
+      n.alpha1 *= k;
+      n.alpha2 *= k;
+      n.alpha3 *= k;
+      n.alpha4 *= k;
+    } else if (flag == "--half_resolution") {
+      // 320×240, f = 262.5 px (as the loop-closing test).
+      if (value == "1" || value == "true") {
+        auto& in = o.drive.intrinsics;
+        in.width_px = in.width_px / 2;
+        in.height_px = in.height_px / 2;
+        in.fx /= 2;
+        in.fy /= 2;
+        in.cx = (in.cx + 0.5) / 2 - 0.5;
+        in.cy = (in.cy + 0.5) / 2 - 0.5;
+      }
+    } else if (flag == "--speed_m_s") {
+      ok = absl::SimpleAtod(value, &o.drive.cruise_speed_m_s) && o.drive.cruise_speed_m_s > 0;
+    } else if (flag == "--global_ba") {
+      // Full BA after a loop correction (loop_closing.h), iterations; 0 = off.
+      ok = absl::SimpleAtoi(value, &o.vo.mapping.loop_closing.global_ba_iterations);
+    } else if (flag == "--dump") {
+      dump = value;
     } else if (flag == "--laps") {
       ok = absl::SimpleAtoi(value, &o.drive.laps);
     } else if (flag == "--loop_closing") {
@@ -100,6 +163,18 @@ int main(int argc, char** argv) {
   }
   std::printf("%s\n", signmap::vslam::FormatSlamEval(title, *r).c_str());
   std::printf("first OK frame: %d\n", r->first_ok_frame);
+  if (!dump.empty()) {
+    const bool ok = WriteTum(dump + "_est.txt", r->estimate) &&
+                    WriteTum(dump + "_truth.txt", r->truth) &&
+                    WriteTum(dump + "_odom.txt", r->odometry) &&
+                    WriteTum(dump + "_kf_est.txt", r->keyframe_estimate) &&
+                    WriteTum(dump + "_kf_truth.txt", r->keyframe_truth) &&
+                    WriteTum(dump + "_kf_odom.txt", r->keyframe_odometry);
+    if (!ok) {
+      std::fprintf(stderr, "signmap-eval-vslam: --dump %s: cannot write\n", dump.c_str());
+      return 1;
+    }
+  }
   for (size_t i = 0; i < r->lost_reasons.size() && i < 20; ++i)
     std::printf("  %s\n", r->lost_reasons[i].c_str());
   return 0;

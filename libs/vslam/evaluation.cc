@@ -18,6 +18,33 @@ Eigen::Isometry3d BaseIso(const Pose2D& p) {
   return T;
 }
 
+// SE(3)-aligned ATE of keyframe poses (id → frame index, T_cw) and of the
+// odometry at their frames; -1 when fewer than 3 or degenerate.
+std::pair<double, double> KeyframeAte(
+    const std::map<int64_t, std::pair<int64_t, Eigen::Isometry3d>>& poses,
+    const std::vector<double>& stamps, const std::vector<Eigen::Isometry3d>& truth,
+    const std::vector<Eigen::Isometry3d>& odometry) {
+  std::map<int64_t, Eigen::Isometry3d> by_frame;
+  for (const auto& [id, fp] : poses)
+    if (fp.first >= 0 && fp.first < static_cast<int64_t>(stamps.size())) by_frame[fp.first] = fp.second;
+  trajectory_eval::Trajectory est, ref, odo;
+  for (const auto& [index, T_cw] : by_frame) {
+    est.stamps_s.push_back(stamps[index]);
+    est.poses.push_back(T_cw.inverse());
+    ref.stamps_s.push_back(stamps[index]);
+    ref.poses.push_back(truth[index]);
+    odo.stamps_s.push_back(stamps[index]);
+    odo.poses.push_back(odometry[index]);
+  }
+  if (est.size() < 3) return {-1, -1};
+  trajectory_eval::ApeOptions ape;
+  ape.alignment.mode = trajectory_eval::AlignmentMode::kSe3;
+  auto a = trajectory_eval::ComputeApe(ref, est, ape);
+  auto b = trajectory_eval::ComputeApe(ref, odo, ape);
+  if (!a.ok() || !b.ok()) return {-1, -1};
+  return {a->stats.rmse, b->stats.rmse};
+}
+
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -35,8 +62,12 @@ absl::StatusOr<SlamEvalResult> EvaluateOnSimulator(const SimEvalOptions& options
   absl::StatusOr<std::unique_ptr<VisualOdometry>> vo = VisualOdometry::Create(vo_options);
   if (!vo.ok()) return vo.status();
   SlamEvalResult r;
-  trajectory_eval::Trajectory odom_traj;
+  trajectory_eval::Trajectory& odom_traj = r.odometry;
+  // Per frame index: stamp, truth and odometry camera poses (keyframe ATE).
+  std::vector<double> all_stamps;
+  std::vector<Eigen::Isometry3d> all_truth, all_odometry;
   bool ever_ok = false;
+  std::map<int64_t, std::pair<int64_t, Eigen::Isometry3d>> snapshot;  // loop: before
   SimFrame f;
   while ((*drive)->Next(&f)) {
     if (options.max_distance_m > 0 && f.distance_m > options.max_distance_m) break;
@@ -45,7 +76,25 @@ absl::StatusOr<SlamEvalResult> EvaluateOnSimulator(const SimEvalOptions& options
     absl::StatusOr<TrackResult> t = (*vo)->Track(f.stamp_s, f.grey, f.odometry.pose_odom_base);
     const auto t1 = std::chrono::steady_clock::now();
     if (!t.ok()) return t.status();
+    if (f.index == static_cast<int64_t>(all_stamps.size())) {
+      all_stamps.push_back(f.stamp_s);
+      all_truth.push_back(f.T_map_camera);
+      all_odometry.push_back(BaseIso(f.odometry.pose_odom_base) * vo_options.T_base_camera);
+    }
     r.track_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    if (t->mapping.loop.closed && ++r.loops_closed == 1) {
+      std::map<int64_t, std::pair<int64_t, Eigen::Isometry3d>> after;
+      for (const auto& [id, kf] : (*vo)->map().keyframes())
+        if (snapshot.count(id)) after[id] = {kf.frame_index, kf.T_cw};
+      const auto before_ate = KeyframeAte(snapshot, all_stamps, all_truth, all_odometry);
+      r.loop_before_ate_m = before_ate.first;
+      r.loop_odometry_ate_m = before_ate.second;
+      r.loop_after_ate_m = KeyframeAte(after, all_stamps, all_truth, all_odometry).first;
+    }
+    if (t->keyframe_inserted && r.loops_closed == 0 && vo_options.mapping.loop_closing.enabled) {
+      snapshot.clear();  // the keyframes as they are before the next keyframe
+      for (const auto& [id, kf] : (*vo)->map().keyframes()) snapshot[id] = {kf.frame_index, kf.T_cw};
+    }
     r.keyframe_frame.push_back(t->keyframe_inserted);
     ++r.frames;
     r.distance_m = f.distance_m;
@@ -107,6 +156,32 @@ absl::StatusOr<SlamEvalResult> EvaluateOnSimulator(const SimEvalOptions& options
     if (b.ok()) r.odometry_ate_rmse_m = b->stats.rmse;
     if (absl::Status s = ComputeSim3Ate(r.truth, vo_options.visual_only.enabled, &r); !s.ok())
       return s;
+  }
+  // Keyframe ATE of the final map (ordered by frame index).
+  std::map<int64_t, const KeyFrame*> by_frame;
+  for (const auto& [id, kf] : (*vo)->map().keyframes())
+    if (kf.frame_index >= 0 && kf.frame_index < static_cast<int64_t>(all_stamps.size()))
+      by_frame[kf.frame_index] = &kf;
+  for (const auto& [index, kf] : by_frame) {
+    r.keyframe_estimate.stamps_s.push_back(all_stamps[index]);
+    r.keyframe_estimate.poses.push_back(kf->T_cw.inverse());
+    r.keyframe_truth.stamps_s.push_back(all_stamps[index]);
+    r.keyframe_truth.poses.push_back(all_truth[index]);
+    r.keyframe_odometry.stamps_s.push_back(all_stamps[index]);
+    r.keyframe_odometry.poses.push_back(all_odometry[index]);
+  }
+  if (r.keyframe_estimate.size() >= 3) {
+    trajectory_eval::ApeOptions ape;
+    ape.alignment.mode = trajectory_eval::AlignmentMode::kSe3;
+    absl::StatusOr<trajectory_eval::ApeResult> a =
+        trajectory_eval::ComputeApe(r.keyframe_truth, r.keyframe_estimate, ape);
+    absl::StatusOr<trajectory_eval::ApeResult> b =
+        trajectory_eval::ComputeApe(r.keyframe_truth, r.keyframe_odometry, ape);
+    if (a.ok() && b.ok()) {  // not for collinear positions
+      r.keyframe_ate_rmse_m = a->stats.rmse;
+      r.keyframe_odometry_ate_rmse_m = b->stats.rmse;
+      r.keyframe_ate_count = static_cast<int>(a->stats.count);
+    }
   }
   return r;
 }
@@ -187,12 +262,15 @@ std::string FormatSlamEval(const std::string& title, const SlamEvalResult& r) {
       "%.3f m (alignment %s; odometry only %.3f m), max %.3f m; Sim(3) ATE RMSE %.3f m over %d "
       "frames (%s; motionless estimate %.3f m); keyframes %d in map (%d inserted, %d "
       "by rotation); map points %d (%.1f %% within 0.10 m of a surface); Track median %.1f ms, "
-      "max %.1f ms",
+      "max %.1f ms; final keyframe ATE RMSE %.3f m (SE(3); odometry %.3f m; %d keyframes); "
+      "loops closed %d, first: keyframe ATE %.3f m before, %.3f m after (odometry %.3f m)",
       title, r.frames, r.distance_m, r.ok_frames, r.lost_frames, r.resets,
       r.not_initialized_frames, r.ate_rmse_m, r.ate_alignment, r.odometry_ate_rmse_m, r.ate.max, r.sim3_ate_rmse_m,
       r.sim3_ate_frames, r.sim3_alignment, r.sim3_static_rmse_m, r.keyframes,
       r.keyframes_inserted, r.rotation_keyframes, r.map_points, 100 * r.map_points_on_surface,
-      Median(ms), max_ms);
+      Median(ms), max_ms, r.keyframe_ate_rmse_m, r.keyframe_odometry_ate_rmse_m,
+      r.keyframe_ate_count, r.loops_closed, r.loop_before_ate_m, r.loop_after_ate_m,
+      r.loop_odometry_ate_m);
 }
 
 }  // namespace signmap::vslam

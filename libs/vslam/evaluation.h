@@ -45,6 +45,18 @@ struct SlamEvalResult {
   std::string ate_alignment = "SE(3)";
   trajectory_eval::Statistics ate;
   double odometry_ate_rmse_m = 0.0;  // same frames, camera from odometry only
+  // The final map's keyframes (after local BA and any loop correction, which
+  // the per-frame estimates above never see), SE(3)-aligned, and the
+  // odometry camera poses of the same frames. 0 with fewer than 3. [m]
+  double keyframe_ate_rmse_m = 0.0;
+  double keyframe_odometry_ate_rmse_m = 0.0;
+  int keyframe_ate_count = 0;
+  // Loop closing (options.vo.mapping.loop_closing): loops closed, and around
+  // the first one the keyframe ATE (SE(3)) of the keyframes that existed
+  // before it, with their poses before and after the correction, and of the
+  // odometry at the same frames (-1 when no loop closed). [m]
+  int loops_closed = 0;
+  double loop_before_ate_m = -1, loop_after_ate_m = -1, loop_odometry_ate_m = -1;
   // Sim(3)-aligned ATE over the OK frames of ONE map (the one with most OK
   // frames: a visual-only map restarts with a new scale after a reset; with
   // odometry `map` is continuous and all OK frames count). [m]
@@ -65,6 +77,9 @@ struct SlamEvalResult {
   std::vector<bool> keyframe_frame;    // per frame: a keyframe was inserted
   std::vector<std::string> lost_reasons;  // one per LOST frame
   trajectory_eval::Trajectory estimate, truth;  // OK frames, T_map_camera
+  trajectory_eval::Trajectory odometry;         // OK frames, camera from odometry only
+  // Final map keyframes (stamp of their frame): estimate, truth, odometry.
+  trajectory_eval::Trajectory keyframe_estimate, keyframe_truth, keyframe_odometry;
 };
 
 absl::StatusOr<SlamEvalResult> EvaluateOnSimulator(const SimEvalOptions& options);

@@ -1,6 +1,7 @@
 #include "libs/vslam/local_ba.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <vector>
@@ -11,6 +12,50 @@
 
 namespace signmap::vslam {
 
+namespace {
+
+Eigen::Isometry3d BaseIso(const Pose2D& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(p.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() << p.x_m, p.y_m, 0.0;
+  return T;
+}
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+}  // namespace
+
+OdometryIncrement OdometryCameraIncrement(const Pose2D& a, const Pose2D& b,
+                                          const LocalBaOptions& o) {
+  const Eigen::Isometry3d T_b1_b2 = BaseIso(a).inverse() * BaseIso(b);
+  OdometryIncrement inc;
+  inc.T_c1_c2 = o.T_base_camera.inverse() * T_b1_b2 * o.T_base_camera;
+  const double d = T_b1_b2.translation().head<2>().norm();
+  const double turn = std::abs(std::remainder(b.yaw_rad - a.yaw_rad, 2 * M_PI));
+  const WheelOdometryNoise& n = o.odometry_noise;
+  const double var_yaw = std::max(n.alpha1 * turn + n.alpha2 * d, n.min_sigma_rad * n.min_sigma_rad);
+  const double var_xy = std::max(n.alpha3 * d + n.alpha4 * turn, n.min_sigma_m * n.min_sigma_m);
+  const bool planar = o.planar_sigma_rad > 0 && o.planar_sigma_m > 0;
+  const double var_tilt = planar ? o.planar_sigma_rad * o.planar_sigma_rad : var_yaw;
+  const double var_z = planar ? o.planar_sigma_m * o.planar_sigma_m : var_xy;
+  Eigen::Matrix<double, 6, 1> info_base;  // base_link: roll, pitch, yaw, x, y, z
+  info_base << 1 / var_tilt, 1 / var_tilt, 1 / var_yaw, 1 / var_xy, 1 / var_xy, 1 / var_z;
+  // The camera-frame error ξ_c maps to base_link as ξ_b = Ad(T_base_camera) ξ_c,
+  // Ad = [R 0; [t]× R  R] for (rotation, translation).
+  const Eigen::Matrix3d R = o.T_base_camera.linear();
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+  A.topLeftCorner<3, 3>() = R;
+  A.bottomLeftCorner<3, 3>() = Skew(o.T_base_camera.translation()) * R;
+  A.bottomRightCorner<3, 3>() = R;
+  inc.information = A.transpose() * info_base.asDiagonal() * A;
+  inc.information = 0.5 * (inc.information + inc.information.transpose()).eval();
+  return inc;
+}
+
 bool LocalBundleAdjustmentAvailable() {
 #ifdef SIGNMAP_VSLAM_HAVE_OPTIM
   return true;
@@ -19,33 +64,22 @@ bool LocalBundleAdjustmentAvailable() {
 #endif
 }
 
-absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
-                                               const LocalBaOptions& o, Map* map) {
-#ifndef SIGNMAP_VSLAM_HAVE_OPTIM
-  return absl::UnimplementedError("local BA: built without libs/optim");
-#else
-  if (map->keyframe(keyframe_id) == nullptr)
-    return absl::NotFoundError("local BA: no such keyframe");
-  // Local keyframes: the keyframe and its best covisible ones.
-  std::vector<int64_t> local = {keyframe_id};
-  for (const auto& [id, w] : map->Covisible(keyframe_id, o.window_keyframes - 1)) local.push_back(id);
+#ifdef SIGNMAP_VSLAM_HAVE_OPTIM
+namespace {
+
+// Bundle adjustment of the `local` keyframes' poses and the points they see,
+// the `fixed` keyframes held; the map is updated (poses, points, outlier
+// observations removed).
+absl::StatusOr<LocalBaStats> AdjustKeyframes(const PinholeCamera& camera,
+                                             const std::vector<int64_t>& local,
+                                             const std::vector<int64_t>& fixed,
+                                             const LocalBaOptions& o, int max_iterations,
+                                             Map* map) {
   const std::set<int64_t> local_set(local.begin(), local.end());
-  // Points seen by local keyframes.
   std::set<int64_t> point_set;
   for (int64_t kf : local)
     for (int64_t pid : map->keyframe(kf)->map_points)
       if (pid >= 0 && map->point(pid) != nullptr) point_set.insert(pid);
-  // Fixed keyframes: others that observe local points, most shared first.
-  std::map<int64_t, int> fixed_count;
-  for (int64_t pid : point_set)
-    for (const auto& obs : map->point(pid)->observations)
-      if (!local_set.count(obs.first)) ++fixed_count[obs.first];
-  std::vector<std::pair<int, int64_t>> fixed_sorted;
-  for (const auto& [id, n] : fixed_count) fixed_sorted.emplace_back(-n, id);
-  std::sort(fixed_sorted.begin(), fixed_sorted.end());
-  if (static_cast<int>(fixed_sorted.size()) > o.max_fixed_keyframes)
-    fixed_sorted.resize(o.max_fixed_keyframes);
-
   optim::BaProblem problem;
   problem.camera = {camera.fx(), camera.fy(), camera.cx(), camera.cy()};
   std::map<int64_t, int> pose_index;
@@ -56,10 +90,10 @@ absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int6
     problem.poses.push_back({map->keyframe(kf)->T_cw, fixed});
   };
   for (int64_t kf : local) add_pose(kf, false);
-  for (const auto& [neg, kf] : fixed_sorted) add_pose(kf, true);
+  for (int64_t kf : fixed) add_pose(kf, true);
   // Gauge: without any fixed keyframe (the first two keyframes after
   // initialization) the oldest local keyframe is held.
-  if (fixed_sorted.empty()) {
+  if (fixed.empty()) {
     int64_t oldest = local[0];
     for (int64_t kf : local) oldest = std::min(oldest, kf);
     problem.poses[pose_index[oldest]].fixed = true;
@@ -77,6 +111,32 @@ absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int6
       prior.T_cw = k->T_cw_odometry;
       prior.information = info.asDiagonal();
       problem.pose_priors.push_back(prior);
+    }
+  }
+  if (o.odometry_edges) {
+    // Consecutive keyframes (by id) with a free one: the neighbour enters as
+    // a fixed pose when it is not in the problem yet.
+    const auto& kfs = map->keyframes();
+    std::vector<std::pair<int64_t, int64_t>> pairs;
+    for (int64_t kf : local) {
+      auto it = kfs.find(kf);
+      if (it != kfs.begin()) pairs.emplace_back(std::prev(it)->first, kf);
+      if (std::next(it) != kfs.end() && !local_set.count(std::next(it)->first))
+        pairs.emplace_back(kf, std::next(it)->first);
+    }
+    for (const auto& [a, b] : pairs) {
+      const KeyFrame* ka = map->keyframe(a);
+      const KeyFrame* kb = map->keyframe(b);
+      if (!ka->has_odometry_prior || !kb->has_odometry_prior) continue;  // visual-only
+      if (!pose_index.count(a)) add_pose(a, true);
+      if (!pose_index.count(b)) add_pose(b, true);
+      const OdometryIncrement inc = OdometryCameraIncrement(ka->odometry, kb->odometry, o);
+      optim::BaRelativePose rp;
+      rp.pose_a = pose_index[a];
+      rp.pose_b = pose_index[b];
+      rp.T_ab = inc.T_c1_c2;
+      rp.information = inc.information;
+      problem.relative_poses.push_back(rp);
     }
   }
   std::vector<int64_t> point_ids(point_set.begin(), point_set.end());
@@ -100,7 +160,7 @@ absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int6
   stats.observations = static_cast<int>(problem.observations.size());
   if (problem.observations.empty()) return stats;
   optim::BaOptions bo;
-  bo.max_iterations = o.max_iterations;
+  bo.max_iterations = max_iterations;
   absl::StatusOr<optim::BaSummary> summary = optim::BundleAdjust(problem, bo);
   if (!summary.ok()) return summary.status();
   stats.initial_rmse_px = summary->initial_rmse_px;
@@ -117,6 +177,56 @@ absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int6
   for (int64_t pid : point_ids)
     if (map->point(pid) != nullptr) map->UpdatePoint(pid);
   return stats;
+}
+
+}  // namespace
+#endif
+
+absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
+                                               const LocalBaOptions& o, Map* map) {
+#ifndef SIGNMAP_VSLAM_HAVE_OPTIM
+  return absl::UnimplementedError("local BA: built without libs/optim");
+#else
+  if (map->keyframe(keyframe_id) == nullptr)
+    return absl::NotFoundError("local BA: no such keyframe");
+  // Local keyframes: the keyframe and its best covisible ones.
+  std::vector<int64_t> local = {keyframe_id};
+  for (const auto& [id, w] : map->Covisible(keyframe_id, o.window_keyframes - 1)) local.push_back(id);
+  const std::set<int64_t> local_set(local.begin(), local.end());
+  // Fixed keyframes: others that observe the local keyframes' points, most
+  // shared first.
+  std::map<int64_t, int> fixed_count;
+  std::set<int64_t> seen;
+  for (int64_t kf : local)
+    for (int64_t pid : map->keyframe(kf)->map_points) {
+      if (pid < 0 || map->point(pid) == nullptr || !seen.insert(pid).second) continue;
+      for (const auto& obs : map->point(pid)->observations)
+        if (!local_set.count(obs.first)) ++fixed_count[obs.first];
+    }
+  std::vector<std::pair<int, int64_t>> fixed_sorted;
+  for (const auto& [id, n] : fixed_count) fixed_sorted.emplace_back(-n, id);
+  std::sort(fixed_sorted.begin(), fixed_sorted.end());
+  if (static_cast<int>(fixed_sorted.size()) > o.max_fixed_keyframes)
+    fixed_sorted.resize(o.max_fixed_keyframes);
+  std::vector<int64_t> fixed;
+  for (const auto& [neg, kf] : fixed_sorted) fixed.push_back(kf);
+  return AdjustKeyframes(camera, local, fixed, o, o.max_iterations, map);
+#endif
+}
+
+absl::StatusOr<LocalBaStats> GlobalBundleAdjust(const PinholeCamera& camera,
+                                                const LocalBaOptions& o, int max_iterations,
+                                                Map* map) {
+#ifndef SIGNMAP_VSLAM_HAVE_OPTIM
+  return absl::UnimplementedError("global BA: built without libs/optim");
+#else
+  if (map->num_keyframes() < 2) return LocalBaStats{};
+  if (max_iterations < 1) return absl::InvalidArgumentError("global BA: max_iterations must be >= 1");
+  std::vector<int64_t> local;
+  for (const auto& [id, kf] : map->keyframes()) local.push_back(id);
+  const std::vector<int64_t> fixed = {local.front()};  // the oldest holds the gauge
+  local.erase(local.begin());
+  return AdjustKeyframes(camera, local, fixed, o, max_iterations, map);
 #endif
 }
 

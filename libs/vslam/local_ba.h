@@ -2,14 +2,19 @@
 // signmap::optim::BundleAdjust, Ceres): local BA over a keyframe and its
 // covisible keyframes, ORB-SLAM style. The local keyframes' poses and the
 // points they see are free; the other keyframes that see those points are
-// held fixed (they fix the gauge and the odometry-given metric scale). After
-// the solve, observations that fail the χ² test are removed from the map.
+// held fixed (they fix the gauge and the odometry-given metric scale). With
+// wheel odometry, each keyframe also has a weak absolute prior (its odometry
+// pose) and relative odometry factors to the keyframes before and after it
+// (odometry_edges). After the solve, observations that fail the χ² test are
+// removed from the map. GlobalBundleAdjust does the same over the whole map.
 //
 // When the tree is built without libs/optim (SIGNMAP_VSLAM_HAVE_OPTIM
 // undefined), LocalBundleAdjust returns UNIMPLEMENTED and the map is left as
 // it is.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 
 #include "absl/status/statusor.h"
@@ -18,16 +23,58 @@
 
 namespace signmap::vslam {
 
+// Variance model of the wheel odometry increments (the odometry motion model
+// of Probabilistic Robotics, the convention of sim::OdometryNoise): over an
+// increment of d metres and |Δθ| radians of turning, the heading variance is
+// alpha1·|Δθ| + alpha2·d [rad²] and the variance of each horizontal
+// translation axis alpha3·d + alpha4·|Δθ| [m²]. The defaults are the
+// noise of the simulator's odometry in the drives the evaluation and the
+// tests use (sim::OdometryNoise{} × 0.5, SimDriveOptions's default); a real
+// robot should set its own calibration. On one lap of `loop` (320×240,
+// 1 m/s, odometry edges on, absolute priors off) doubling them (the
+// simulator's "medium") cost ~50 % more ATE, five times smaller gained ~7 %.
+struct WheelOdometryNoise {
+  double alpha1 = 0.001;    // rad² per rad turned
+  double alpha2 = 0.00005;  // rad² per m driven
+  double alpha3 = 0.00025;  // m² per m driven
+  double alpha4 = 0.00005;  // m² per rad turned
+  // Floors of the standard deviations (very short increments) [rad, m].
+  double min_sigma_rad = 0.002, min_sigma_m = 0.005;
+};
+
 struct LocalBaOptions {
   int window_keyframes = 10;   // the keyframe and up to window − 1 covisible ones
   int max_fixed_keyframes = 10;
   int max_iterations = 10;     // Levenberg–Marquardt iterations per round
-  // Weak absolute priors from wheel odometry on the free keyframes (σ of the
-  // rotation [rad] and translation [m] parts of T_cw); <= 0 disables. Wheel
-  // odometry drifts by ~1 % of the distance, so these only stop the slow
-  // monocular scale drift and leave the local geometry to the images.
+  // Absolute priors from wheel odometry on the free keyframes (σ of the
+  // rotation [rad] and translation [m] parts of T_cw); <= 0 disables. The
+  // odometry pose drifts without bound: with these priors a full lap of
+  // `loop` (640×480, 0.5 m/s) ends at 0.218 m ATE against 0.092 m for
+  // odometry alone. Turning them off together with odometry_edges on gave
+  // 0.187 m there and 0.124 m against 0.395 m at 320×240 / 1 m/s, but lost
+  // tracking (90 frames, 3 resets) in the loop-closing test's 600-feature
+  // configuration, so both stay at their old values by default.
   double odometry_prior_sigma_rad = 0.05;
   double odometry_prior_sigma_m = 0.05;
+  // Relative wheel-odometry factors between consecutive keyframes (by id):
+  // the increment T_c1_c2 that the odometry gives through T_base_camera, weighted by `odometry_noise` in base_link. A
+  // keyframe next to a free one that is not in the window enters as a
+  // fixed pose. They carry the metric scale and the wheels' heading through
+  // corners where the images have little parallax.
+  // Off by default (see odometry_prior_sigma_*; opt-in until the tracking
+  // losses it caused with 600 features are understood).
+  bool odometry_edges = false;
+  WheelOdometryNoise odometry_noise;
+  // Planar motion (ground robot, camera rigidly mounted, flat floor): the
+  // odometry increment's roll/pitch and vertical parts are known to be zero
+  // with these standard deviations [rad, m]; <= 0: those parts get the
+  // heading / horizontal variance instead (no planar assumption). Only used
+  // with odometry (never in visual-only mode, which has no odometry edges).
+  double planar_sigma_rad = 0.003;
+  double planar_sigma_m = 0.01;
+  // Camera optical frame in base_link (the tracker sets it from
+  // VisualOdometryOptions::T_base_camera).
+  Eigen::Isometry3d T_base_camera = Eigen::Isometry3d::Identity();
 };
 
 struct LocalBaStats {
@@ -36,10 +83,30 @@ struct LocalBaStats {
   double initial_rmse_px = 0, final_rmse_px = 0;
 };
 
+// The wheel-odometry increment between two keyframes as a camera motion
+// T_c1_c2 (T_base_camera⁻¹ · T_odom_b1⁻¹ · T_odom_b2 · T_base_camera) and its
+// information matrix for the error E = T_c1_c2⁻¹ · T_c1_c2(estimate) in
+// camera frame c2 (order: rotation xyz [rad], translation xyz [m]; the
+// base_link-frame variances of `options` moved through the adjoint of
+// T_base_camera).
+struct OdometryIncrement {
+  Eigen::Isometry3d T_c1_c2 = Eigen::Isometry3d::Identity();
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Identity();
+};
+OdometryIncrement OdometryCameraIncrement(const Pose2D& a, const Pose2D& b,
+                                          const LocalBaOptions& options);
+
 // True when libs/optim was linked.
 bool LocalBundleAdjustmentAvailable();
 
 absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
                                                const LocalBaOptions& options, Map* map);
+
+// Full BA: every keyframe but the oldest (which holds the gauge) and every
+// point they see, with the same odometry priors and edges as local BA (the
+// window options are ignored). Used after a loop correction.
+absl::StatusOr<LocalBaStats> GlobalBundleAdjust(const PinholeCamera& camera,
+                                                const LocalBaOptions& options, int max_iterations,
+                                                Map* map);
 
 }  // namespace signmap::vslam

@@ -83,6 +83,7 @@ absl::Status LoopClosingOptions::Validate() const {
   if (!(fuse_radius_px > 0)) return bad("fuse_radius_px", "must be > 0");
   if (essential_min_weight < 1) return bad("essential_min_weight", "must be >= 1");
   if (pose_graph_iterations < 1) return bad("pose_graph_iterations", "must be >= 1");
+  if (global_ba_iterations < 0) return bad("global_ba_iterations", "must be >= 0");
   if (!(visual_edge_sigma_m > 0) || !(visual_edge_sigma_rad > 0))
     return bad("visual_edge_sigma_m", "visual edge sigmas must be > 0");
   return absl::OkStatus();

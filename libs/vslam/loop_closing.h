@@ -25,11 +25,13 @@
 //     is kept); the essential graph — consecutive keyframes (spanning chain),
 //     covisibility edges with weight >= essential_min_weight (as before the
 //     fusion), the loop edges (new connections made by the fusion) and the
-//     wheel-odometry increments between consecutive keyframes — is
-//     optimized with libs/optim's SE(3) pose graph, the first keyframe fixed;
-//     each map point then moves with its reference keyframe's correction, and
-//     the keyframes' odometry priors move with their keyframe. Finally a local
-//     BA around the keyframe (local_ba.h).
+//     wheel-odometry increments between consecutive keyframes (with local
+//     BA's odometry noise model when its odometry_edges are on, else the
+//     fixed odometry_edge_sigma_*) — is optimized with libs/optim's SE(3)
+//     pose graph, the first keyframe fixed; each map point then moves with
+//     its reference keyframe's correction, and the keyframes' odometry
+//     priors move with their keyframe. Finally a local BA around the keyframe
+//     (local_ba.h), or a full BA with global_ba_iterations > 0.
 //
 // Frames: poses T_cw (map → camera optical frame), points in `map` [m];
 // the reported correction is T_map_new_map_old of the current keyframe
@@ -85,6 +87,10 @@ struct LoopClosingOptions {
   double odometry_edge_sigma_m = 0.02, odometry_edge_sigma_rad = 0.05;
   int pose_graph_iterations = 20;
   bool local_ba_after = true;
+  // Full BA (local_ba.h GlobalBundleAdjust: all keyframes and points, with
+  // the odometry priors and edges) after the pose graph, this many
+  // Levenberg–Marquardt iterations; replaces the local BA. 0 = off.
+  int global_ba_iterations = 0;
 
   absl::Status Validate() const;  // INVALID_ARGUMENT "loop_closing.<field>: …"
 };
@@ -104,6 +110,7 @@ struct LoopCorrectionStats {
   int moved_points = 0;
   int graph_nodes = 0, graph_edges = 0, loop_edges = 0;
   double initial_chi2 = 0, final_chi2 = 0;
+  bool global_ba_ran = false;
   // Of the current keyframe: T_map_new_map_old.
   Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
 };

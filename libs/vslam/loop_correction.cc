@@ -211,10 +211,14 @@ absl::StatusOr<LoopCorrectionStats> CorrectLoop(const PinholeCamera& camera, int
   for (size_t k = 1; k < ids.size(); ++k)
     add_edge(ids[k - 1], ids[k], original[ids[k - 1]].inverse() * original[ids[k]]);
   for (const auto& [a, b] : covis_edges) add_edge(a, b, original[a].inverse() * original[b]);
-  // Wheel-odometry edges between consecutive keyframes (their priors'
-  // relative pose: metric, no visual scale drift).
-  if (o.odometry_edge_sigma_m > 0 && o.odometry_edge_sigma_rad > 0) {
-    const Eigen::Matrix<double, 6, 6> info = information(o.odometry_edge_sigma_m, o.odometry_edge_sigma_rad);
+  // Wheel-odometry edges between consecutive keyframes: the odometry
+  // increment (metric, no visual scale drift) with the noise model of local
+  // BA when its odometry edges are on, else the priors' relative pose with
+  // the fixed σ of `o`.
+  const bool model_edges = ba != nullptr && ba->odometry_edges;
+  if (model_edges || (o.odometry_edge_sigma_m > 0 && o.odometry_edge_sigma_rad > 0)) {
+    const Eigen::Matrix<double, 6, 6> info = information(
+        std::max(o.odometry_edge_sigma_m, 1e-6), std::max(o.odometry_edge_sigma_rad, 1e-6));
     for (size_t k = 1; k < ids.size(); ++k) {
       const KeyFrame* a = map->keyframe(ids[k - 1]);
       const KeyFrame* b = map->keyframe(ids[k]);
@@ -222,8 +226,18 @@ absl::StatusOr<LoopCorrectionStats> CorrectLoop(const PinholeCamera& camera, int
       optim::PoseGraphEdge3D e;
       e.from = static_cast<int>(k - 1);
       e.to = static_cast<int>(k);
-      e.T_from_to = a->T_cw_odometry * b->T_cw_odometry.inverse();
-      e.information = info;
+      if (model_edges) {
+        const OdometryIncrement inc = OdometryCameraIncrement(a->odometry, b->odometry, *ba);
+        e.T_from_to = inc.T_c1_c2;
+        // local_ba.h orders rotation first, the pose graph translation first.
+        Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Zero();
+        P.topRightCorner<3, 3>().setIdentity();
+        P.bottomLeftCorner<3, 3>().setIdentity();
+        e.information = P * inc.information * P.transpose();
+      } else {
+        e.T_from_to = a->T_cw_odometry * b->T_cw_odometry.inverse();
+        e.information = info;
+      }
       e.robust = false;
       graph.edges.push_back(e);
     }
@@ -264,7 +278,13 @@ absl::StatusOr<LoopCorrectionStats> CorrectLoop(const PinholeCamera& camera, int
   }
   for (auto& [pid, p] : map->mutable_points()) map->UpdatePoint(pid);
   stats.correction = Twc(*map->keyframe(kf_id)) * original[kf_id].inverse();
-  if (o.local_ba_after && ba != nullptr && LocalBundleAdjustmentAvailable()) {
+  if (o.global_ba_iterations > 0 && ba != nullptr && LocalBundleAdjustmentAvailable()) {
+    absl::StatusOr<LocalBaStats> b = GlobalBundleAdjust(camera, *ba, o.global_ba_iterations, map);
+    if (b.ok()) {
+      stats.global_ba_ran = true;
+      stats.correction = Twc(*map->keyframe(kf_id)) * original[kf_id].inverse();
+    }
+  } else if (o.local_ba_after && ba != nullptr && LocalBundleAdjustmentAvailable()) {
     absl::StatusOr<LocalBaStats> b = LocalBundleAdjust(camera, kf_id, *ba, map);
     if (b.ok()) stats.correction = Twc(*map->keyframe(kf_id)) * original[kf_id].inverse();
   }

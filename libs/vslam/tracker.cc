@@ -87,7 +87,8 @@ absl::StatusOr<std::unique_ptr<VisualOdometry>> VisualOdometry::Create(
 VisualOdometry::VisualOdometry(const VisualOdometryOptions& options, PinholeCamera camera,
                                std::unique_ptr<vision::OrbExtractor> extractor)
     : options_(options), camera_(camera), extractor_(std::move(extractor)) {
-  mapper_.options = options.mapping;
+  options_.mapping.ba.T_base_camera = options.T_base_camera;  // odometry edges (local_ba.h)
+  mapper_.options = options_.mapping;
 }
 
 Eigen::Isometry3d VisualOdometry::OdometryCameraDelta(const Pose2D& a, const Pose2D& b) const {

@@ -16,7 +16,9 @@
 // ($SIGNMAP_SOURCE_DIR/libs/vslam/data). Counters: median / max ms and the
 // number of successful attempts.
 //
-//   vslam_bench [--benchmark_filter=...]   (env VSLAM_BENCH_FRAMES, default 200)
+//   vslam_bench [--benchmark_filter=...]   (env VSLAM_BENCH_FRAMES, default 200;
+//   VSLAM_BENCH_ODOMETRY_EDGES=0 turns local BA's odometry edges off, for
+//   comparing their cost)
 #include <benchmark/benchmark.h>
 #include <time.h>
 
@@ -81,6 +83,8 @@ void BM_TrackSequence(benchmark::State& state) {
   o.intrinsics = seq.intrinsics;
   o.T_base_camera = seq.T_base_camera;
   o.keyframes.rotation_aware = state.range(0) != 0;
+  if (const char* e = std::getenv("VSLAM_BENCH_ODOMETRY_EDGES"))
+    o.mapping.ba.odometry_edges = std::atoi(e) != 0;
   std::vector<double> all, no_kf, kf;
   int lost = 0, keyframes = 0;
   for (auto _ : state) {
