@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 
@@ -262,12 +263,14 @@ std::string EvalUsage() {
          "      simulator door-area frames as DIR/frame_NNNN.png + DIR/list.txt in\n"
          "      signmap-train-textdet's list format (text-line quads from the plate\n"
          "      layout), for retraining the paper-001 patch classifier\n"
-         "  slam --out DIR [--data DIR] [--parts matching,laser,place,vo] [--quick]\n"
+         "  slam --out DIR [--data DIR] [--parts matching,laser,place,vo,ate] [--quick]\n"
          "      issue 5's SLAM tables: paper 002 Table 3 (G-ORB vs I-ORB correct\n"
          "      matches on TUM fr1_rpy and simulator pairs), CARMEN grids (PNG) with\n"
          "      LaserSlam2D / odometry RMSE, corridor place-class accuracy against the\n"
-         "      simulator's truth, BoW place recognition recall@1/@5 (hotel5, office);\n"
-         "      writes DIR/report.md; --quick: reduced sets\n";
+         "      simulator's truth, BoW place recognition recall@1/@5 (hotel5, office),\n"
+         "      vo: monocular SLAM on hotel5/office/loop and TUM fr1_rpy (ATE, keyframes,\n"
+         "      map points, losses; paper 002 Table 4), ate: trajectory_eval against\n"
+         "      evo's stored results; writes DIR/report.md; --quick: reduced sets\n";
 }
 
 int RunEval(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -277,6 +280,13 @@ int RunEval(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   }
   const std::string cmd = args[0];
   const std::vector<std::string> rest(args.begin() + 1, args.end());
+  // `signmap eval CMD --help`: the usage on stdout, exit 0 (before any work).
+  if (std::find_if(rest.begin(), rest.end(), [](const std::string& a) {
+        return a == "--help" || a == "-h";
+      }) != rest.end()) {
+    out << EvalUsage();
+    return kExitOk;
+  }
   if (cmd == "ocr") {
     EnsureOmpThreadLimit(args, err);
     return CmdOcr(rest, out, err);

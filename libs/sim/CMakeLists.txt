@@ -20,6 +20,7 @@ set(SIM_CORE_HDRS
   random.h
   robot.h
   scan_plot.h
+  text_file.h
   world.h
   world_yaml.h
 )

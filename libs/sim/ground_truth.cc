@@ -3,11 +3,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
-#include <fstream>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "libs/sim/text_file.h"
 
 namespace signmap::sim {
 namespace {
@@ -26,15 +26,6 @@ std::array<Eigen::Vector3d, 4> Corners(const Eigen::Vector2d& c, double z, const
 }
 
 std::string F(double v) { return absl::StrFormat("%.4f", v); }
-
-absl::Status WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) return absl::PermissionDeniedError(absl::StrCat("cannot write ", path));
-  out << text;
-  out.close();
-  if (!out) return absl::DataLossError(absl::StrCat("error writing ", path));
-  return absl::OkStatus();
-}
 
 void EmitVec3(YAML::Emitter& e, const Eigen::Vector3d& v) {
   e << YAML::Flow << YAML::BeginSeq << F(v.x()) << F(v.y()) << F(v.z()) << YAML::EndSeq;
@@ -168,21 +159,21 @@ std::string PlatesToText(const World& world) {
 }
 
 absl::Status WriteGroundTruth(const World& world, const std::string& dir) {
-  if (absl::Status s = WriteFile(dir + "/plates.yaml", PlatesToYaml(world)); !s.ok()) return s;
-  if (absl::Status s = WriteFile(dir + "/plates.txt", PlatesToText(world)); !s.ok()) return s;
+  if (absl::Status s = WriteTextFile(dir + "/plates.yaml", PlatesToYaml(world)); !s.ok()) return s;
+  if (absl::Status s = WriteTextFile(dir + "/plates.txt", PlatesToText(world)); !s.ok()) return s;
   std::string doors = "# door_id cx cy nx ny width_m recess_depth_m; frame map, metres\n";
   for (const DoorGroundTruth& g : DoorGroundTruths(world)) {
     absl::StrAppend(&doors, g.id, " ", F(g.center_map.x()), " ", F(g.center_map.y()), " ",
                     F(g.normal_map.x()), " ", F(g.normal_map.y()), " ", F(g.width_m), " ",
                     F(g.recess_depth_m), "\n");
   }
-  if (absl::Status s = WriteFile(dir + "/doors.txt", doors); !s.ok()) return s;
+  if (absl::Status s = WriteTextFile(dir + "/doors.txt", doors); !s.ok()) return s;
   std::string zones = "# zone_id label x_min y_min x_max y_max; frame map, metres\n";
   for (const Zone& z : world.zones) {
     absl::StrAppend(&zones, z.id, " ", z.label, " ", F(z.rect.x_min), " ", F(z.rect.y_min), " ",
                     F(z.rect.x_max), " ", F(z.rect.y_max), "\n");
   }
-  return WriteFile(dir + "/zones.txt", zones);
+  return WriteTextFile(dir + "/zones.txt", zones);
 }
 
 }  // namespace signmap::sim

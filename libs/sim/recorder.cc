@@ -10,7 +10,6 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 
@@ -20,19 +19,11 @@
 #include "libs/common/status_macros.h"
 #include "libs/sim/ground_truth.h"
 #include "libs/sim/plate_look.h"
+#include "libs/sim/text_file.h"
 #include "libs/sim/world_yaml.h"
 
 namespace signmap::sim {
 namespace {
-
-absl::Status WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) return absl::PermissionDeniedError(absl::StrCat("cannot write ", path));
-  out << text;
-  out.close();
-  if (!out) return absl::DataLossError(absl::StrCat("error writing ", path));
-  return absl::OkStatus();
-}
 
 std::string TumLine(double stamp, const Eigen::Vector3d& t, const Eigen::Quaterniond& q) {
   return absl::StrFormat("%.6f %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", stamp, t.x(), t.y(), t.z(),
@@ -279,14 +270,14 @@ absl::StatusOr<RecordingSummary> RecordDataset(const World& world, const Recorde
   summary.distance_m = robot.distance_travelled_m();
 
   const std::string dir = opt.out_dir + "/";
-  if (images) RETURN_IF_ERROR(WriteFile(dir + "rgb.txt", rgb_txt));
-  if (images) RETURN_IF_ERROR(WriteFile(dir + "texts.txt", texts_txt));
-  if (depth) RETURN_IF_ERROR(WriteFile(dir + "depth.txt", depth_txt));
-  RETURN_IF_ERROR(WriteFile(dir + "groundtruth.txt", gt_txt));
-  RETURN_IF_ERROR(WriteFile(dir + "base_groundtruth.txt", base_txt));
-  RETURN_IF_ERROR(WriteFile(dir + "odometry.txt", odom_txt));
-  RETURN_IF_ERROR(WriteFile(dir + "scans.txt", scans_txt));
-  RETURN_IF_ERROR(WriteFile(dir + "camera.yaml", CameraYaml(opt, laser_opt)));
+  if (images) RETURN_IF_ERROR(WriteTextFile(dir + "rgb.txt", rgb_txt));
+  if (images) RETURN_IF_ERROR(WriteTextFile(dir + "texts.txt", texts_txt));
+  if (depth) RETURN_IF_ERROR(WriteTextFile(dir + "depth.txt", depth_txt));
+  RETURN_IF_ERROR(WriteTextFile(dir + "groundtruth.txt", gt_txt));
+  RETURN_IF_ERROR(WriteTextFile(dir + "base_groundtruth.txt", base_txt));
+  RETURN_IF_ERROR(WriteTextFile(dir + "odometry.txt", odom_txt));
+  RETURN_IF_ERROR(WriteTextFile(dir + "scans.txt", scans_txt));
+  RETURN_IF_ERROR(WriteTextFile(dir + "camera.yaml", CameraYaml(opt, laser_opt)));
   RETURN_IF_ERROR(WriteWorldYamlFile(world, dir + "world.yaml"));
   RETURN_IF_ERROR(WriteGroundTruth(world, opt.out_dir));
   return summary;

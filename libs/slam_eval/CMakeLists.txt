@@ -3,7 +3,8 @@
 # signmap::slam_eval_carmen    CARMEN grids + LaserSlam2D RMSE, shared with tools/laser_maps.
 # signmap::slam_eval           `signmap eval slam` (issue 5 "Evaluation"): the above, corridor
 #                              place classes against the simulator's truth and BoW place
-#                              recognition, into one Markdown report.
+#                              recognition, ATE against evo's results (evo_report.h),
+#                              into one Markdown report.
 signmap_cc_library(
   NAME slam_eval_matching
   HDRS matching_report.h
@@ -31,9 +32,10 @@ signmap_cc_library(
 
 signmap_cc_library(
   NAME slam_eval
-  HDRS slam_eval.h
-  SRCS slam_eval.cc slam_eval_sim.cc
+  HDRS slam_eval.h evo_report.h
+  SRCS slam_eval.cc slam_eval_sim.cc evo_report.cc
   DEPS signmap::slam_eval_matching signmap::slam_eval_carmen signmap::slam_eval_vo signmap::laser
+       signmap::trajectory_eval
        signmap::laser_test_util signmap::bow signmap::bow_sim signmap::sim absl::status
        absl::statusor absl::strings absl::str_format opencv_core
 )

@@ -45,8 +45,8 @@ std::string MatchingSummary(const MatchingReport& m) {
 
 std::string PlaceClassTable(const std::vector<PlaceClassResult>& rows) {
   std::string md =
-      "| tour | scans | accuracy (ours) | paper | errors: truth → detected (count) |\n"
-      "|---|---|---|---|---|\n";
+      "| tour | scans | accuracy (ours) | errors: truth → detected (count) |\n"
+      "|---|---|---|---|\n";
   for (const PlaceClassResult& r : rows) {
     std::vector<std::string> errors;
     for (int t = 0; t < laser::kNumPlaceClasses; ++t) {
@@ -57,7 +57,7 @@ std::string PlaceClassTable(const std::vector<PlaceClassResult>& rows) {
                                          r.confusion[t][d]));
       }
     }
-    md += absl::StrFormat("| %s | %d | %.3f | – | %s |\n", r.world, r.scans, r.Accuracy(),
+    md += absl::StrFormat("| %s | %d | %.3f | %s |\n", r.world, r.scans, r.Accuracy(),
                           errors.empty() ? "none" : absl::StrJoin(errors, ", "));
   }
   return md;
@@ -94,7 +94,7 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
     if (std::find_if(std::begin(kSlamEvalParts), std::end(kSlamEvalParts),
                      [&](const char* k) { return p == k; }) == std::end(kSlamEvalParts)) {
       return absl::InvalidArgumentError(
-          absl::StrCat("parts: unknown part \"", p, "\" (known: matching, laser, place, vo)"));
+          absl::StrCat("parts: unknown part \"", p, "\" (known: matching, laser, place, vo, ate)"));
     }
   }
   std::error_code ec;
@@ -106,7 +106,42 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
   };
   cv::setNumThreads(1);  // one core's figures; the machine is shared
   SlamEvalSummary sum;
+  sum.report_path = (fs::path(o.out_dir) / "report.md").string();
   std::string body;
+  std::vector<std::string> part_times;  // "matching 812 s"
+  auto part_start = std::chrono::steady_clock::now();
+  // Writes report.md: after each part (marked partial, so a long run that is
+  // stopped leaves what it has) and at the end.
+  auto write_report = [&](bool done) -> absl::Status {
+    sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::time_t now = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    std::string head = absl::StrFormat(
+        "# SLAM evaluation (issue 5)\n\n`%s`\n\n%s; wall time %.0f s%s (%s); OpenCV "
+        "single-threaded.\n\n",
+        o.command_line.empty() ? "signmap eval slam" : o.command_line, stamp, sum.seconds,
+        o.quick ? " (--quick: reduced sets)" : "", absl::StrJoin(part_times, ", "));
+    if (!done) {
+      head += absl::StrFormat("**Partial report: %d of %d parts done, the run goes on.**\n\n",
+                              part_times.size(), o.parts.size());
+    }
+    for (const std::string& k : sum.skipped) head += absl::StrCat("- skipped: ", k, "\n");
+    if (!sum.skipped.empty()) head += "\n";
+    sum.markdown = head + body;
+    std::ofstream out(sum.report_path);
+    out << sum.markdown;
+    out.close();
+    if (!out) return absl::InternalError(absl::StrCat("cannot write ", sum.report_path));
+    return absl::OkStatus();
+  };
+  auto part_done = [&](const std::string& part) -> absl::Status {
+    const auto now = std::chrono::steady_clock::now();
+    part_times.push_back(absl::StrFormat(
+        "%s %.0f s", part, std::chrono::duration<double>(now - part_start).count()));
+    part_start = now;
+    return part_times.size() < o.parts.size() ? write_report(/*done=*/false) : absl::OkStatus();
+  };
 
   if (Wants(o, "matching")) {
     MatchingReportOptions m;
@@ -119,6 +154,7 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
     m.tum_pairs = o.quick ? 10 : 50;
     m.sim_pairs = o.quick ? 10 : 40;
     m.gaps = o.quick ? std::vector<int>{1} : std::vector<int>{1, 3, 5};
+    m.log = o.log;  // each table as it is finished
     log("matching: G-ORB vs I-ORB ...\n");
     ASSIGN_OR_RETURN(MatchingReport report, BuildMatchingReport(m));
     body += absl::StrCat(
@@ -130,6 +166,7 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
     if (const size_t nl = details.find('\n'); details.rfind("## ", 0) == 0) details.erase(0, nl + 1);
     body += details;
     sum.matching = std::move(report);
+    RETURN_IF_ERROR(part_done("matching"));
   }
 
   if (Wants(o, "laser")) {
@@ -164,8 +201,9 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
         "### Corridor place classes against the simulator's truth\n\nThe corridor tracker "
         "(libs/laser, paper 000 §3.1) on every scan (10 Hz, exact odometry) of each built-in "
         "tour, against the class derived from the world's free space with the same definitions "
-        "and thresholds.\n\n",
+        "and thresholds. Paper 000 gives no place-class accuracy to compare with.\n\n",
         PlaceClassTable(sum.place_class), "\n");
+    RETURN_IF_ERROR(part_done("laser"));
   }
 
   if (Wants(o, "place")) {
@@ -182,6 +220,7 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
     ASSIGN_OR_RETURN(sum.place_recognition, EvaluatePlaceRecognition(p, &sum.vocabulary, o.log));
     body += absl::StrCat("## Place recognition: bag of words (paper 000 eqs 22–23)\n\n",
                          PlaceRecognitionTable(sum.place_recognition, sum.vocabulary), "\n");
+    RETURN_IF_ERROR(part_done("place"));
   }
 
   if (Wants(o, "vo")) {
@@ -198,23 +237,25 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
         "Table 4)\n\n",
         report.markdown);
     sum.vo = std::move(report);
+    RETURN_IF_ERROR(part_done("vo"));
   }
 
-  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::time_t now = std::time(nullptr);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-  std::string head = absl::StrFormat(
-      "# SLAM evaluation (issue 5)\n\n`%s`\n\n%s; wall time %.0f s%s; OpenCV single-threaded.\n\n",
-      o.command_line.empty() ? "signmap eval slam" : o.command_line, stamp, sum.seconds,
-      o.quick ? " (--quick: reduced sets)" : "");
-  for (const std::string& s : sum.skipped) head += absl::StrCat("- skipped: ", s, "\n");
-  if (!sum.skipped.empty()) head += "\n";
-  sum.markdown = head + body;
-  sum.report_path = (fs::path(o.out_dir) / "report.md").string();
-  std::ofstream out(sum.report_path);
-  out << sum.markdown;
-  if (!out) return absl::InternalError(absl::StrCat("cannot write ", sum.report_path));
+  if (Wants(o, "ate")) {
+    const fs::path evo = fs::path(o.data_dir) / "trajectories_evo";
+    body += "## ATE implementation against evo's own results\n\n";
+    if (o.data_dir.empty() || !fs::is_directory(evo / "res_files")) {
+      sum.skipped.push_back(absl::StrCat("ate against evo: ", evo.string(), " is absent"));
+      body += "Skipped (data absent).\n\n";
+    } else {
+      log("ate: libs/trajectory_eval against evo's result files ...\n");
+      ASSIGN_OR_RETURN(EvoCheckReport report, BuildEvoCheckReport(evo.string()));
+      body += report.markdown + "\n";
+      sum.evo = std::move(report);
+    }
+    RETURN_IF_ERROR(part_done("ate"));
+  }
+
+  RETURN_IF_ERROR(write_report(/*done=*/true));
   return sum;
 }
 

@@ -12,6 +12,8 @@
 //             simulator drives (ATE, keyframes, map points, losses) and TUM
 //             fr1_rpy without odometry, G-ORB vs I-ORB, rotation-aware
 //             keyframes off / on (vo_report.h)
+//   ate       libs/trajectory_eval's APE / RPE against evo's stored results
+//             in data/trajectories_evo (evo_report.h)
 // Frames: map (REP-103), metres, radians.
 #pragma once
 
@@ -24,18 +26,19 @@
 #include "absl/status/statusor.h"
 #include "libs/laser/corridor_features.h"
 #include "libs/slam_eval/carmen_report.h"
+#include "libs/slam_eval/evo_report.h"
 #include "libs/slam_eval/matching_report.h"
 #include "libs/slam_eval/vo_report.h"
 
 namespace signmap::slam_eval {
 
 // The parts of the evaluation, in report order.
-inline constexpr const char* kSlamEvalParts[] = {"matching", "laser", "place", "vo"};
+inline constexpr const char* kSlamEvalParts[] = {"matching", "laser", "place", "vo", "ate"};
 
 struct SlamEvalOptions {
   std::string data_dir;  // the shared data folder; TUM / CARMEN parts skipped when absent
   std::string out_dir;   // report.md and the CARMEN grids go here
-  std::vector<std::string> parts = {"matching", "laser", "place", "vo"};
+  std::vector<std::string> parts = {"matching", "laser", "place", "vo", "ate"};
   // Smaller sets: 1 frame gap and 10 + 10 matching pairs, the ACES log only
   // with SLAM over its first 25 %, the hotel5 and office tours, a k = 8,
   // L = 3 vocabulary from 40 frames and fewer queries; vo: see vo_report.h.
@@ -90,6 +93,7 @@ struct SlamEvalSummary {
   std::vector<PlaceRecognitionResult> place_recognition;
   VocabularyInfo vocabulary;
   std::optional<VoReport> vo;
+  std::optional<EvoCheckReport> evo;
   std::vector<std::string> skipped;  // one line per skipped part, with the reason
 };
 

@@ -1,4 +1,4 @@
-// signmap-eval-slam --out DIR [--data DIR] [--parts matching,laser,place,vo] [--quick]
+// signmap-eval-slam --out DIR [--data DIR] [--parts matching,laser,place,vo,ate] [--quick]
 // The same evaluation as `signmap eval slam` (libs/slam_eval/slam_eval.h)
 // without linking the rest of the CLI (OCR engines, map stores).
 #include <cstdio>
@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
       o.parts = absl::StrSplit(value(), ',', absl::SkipEmpty());
     } else {
       std::fprintf(stderr,
-                   "usage: signmap-eval-slam --out DIR [--data DIR] [--parts matching,laser,place,vo] "
-                   "[--quick]\n");
+                   "usage: signmap-eval-slam --out DIR [--data DIR] "
+                   "[--parts matching,laser,place,vo,ate] [--quick]\n");
       return 2;
     }
   }

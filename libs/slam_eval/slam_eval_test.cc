@@ -111,5 +111,46 @@ TEST(SlamEvalTest, RejectsBadOptionsNamingTheField) {
   EXPECT_NE(s.status().message().find("parts"), std::string::npos);
 }
 
+// Part ate: libs/trajectory_eval reproduces evo's stored results (rows of
+// the report), skipped without the shared data.
+TEST(SlamEvalTest, AtePartReproducesEvoResults) {
+  const std::string data = DataDir();
+  if (data.empty() || !fs::is_directory(fs::path(data) / "trajectories_evo" / "res_files")) {
+    GTEST_SKIP() << "no " << SIGNMAP_SHARED_DATA_DIR << "/trajectories_evo/res_files";
+  }
+  SlamEvalOptions o;
+  o.data_dir = data;
+  o.out_dir = (fs::path(SIGNMAP_BINARY_DIR) / "eval_slam_test_ate").string();
+  o.parts = {"ate"};
+  absl::StatusOr<SlamEvalSummary> s = RunSlamEvaluation(o);
+  ASSERT_TRUE(s.ok()) << s.status();
+  ASSERT_TRUE(s->evo.has_value());
+  ASSERT_EQ(s->evo->rows.size(), 4u);
+  for (const EvoCheckRow& r : s->evo->rows) {
+    SCOPED_TRACE(r.result);
+    EXPECT_GT(r.ours_count, 100u);
+    EXPECT_EQ(r.ours_count, r.evo_count);
+    EXPECT_GT(r.evo_rmse_m, 0.0);
+    EXPECT_LE(r.max_stat_rel_diff, 1e-9);
+    EXPECT_LE(r.max_error_rel_diff, 1e-9);
+    EXPECT_TRUE(r.title_matches);
+  }
+  EXPECT_NE(s->markdown.find("## ATE implementation against evo's own results"),
+            std::string::npos);
+  EXPECT_NE(s->markdown.find("| orb_ape.zip | KITTI_00_ORB.txt |"), std::string::npos);
+}
+
+TEST(SlamEvalTest, AtePartIsSkippedWithoutData) {
+  SlamEvalOptions o;
+  o.data_dir = (fs::path(SIGNMAP_BINARY_DIR) / "no_such_data").string();
+  o.out_dir = (fs::path(SIGNMAP_BINARY_DIR) / "eval_slam_test_ate_skip").string();
+  o.parts = {"ate"};
+  absl::StatusOr<SlamEvalSummary> s = RunSlamEvaluation(o);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_FALSE(s->evo.has_value());
+  ASSERT_EQ(s->skipped.size(), 1u);
+  EXPECT_NE(s->skipped[0].find("trajectories_evo"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace signmap::slam_eval

@@ -39,12 +39,13 @@ std::string SimTable(const std::vector<VoRun>& runs) {
   std::string md =
       "| drive | extractor | keyframe rule | frames | OK / lost / not init. | keyframes in map "
       "(inserted, by rotation) | map points (on a surface) | ATE SE(3) [m] | ATE Sim(3) [m] | "
-      "odometry ATE SE(3) [m] | Track median [ms] |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "odometry ATE SE(3) [m] | final keyframes ATE SE(3) [m] (odometry; keyframes) | Track median "
+      "[ms, wall] |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const VoRun& v : runs) {
     const vslam::SlamEvalResult& r = v.result;
     md += absl::StrFormat(
         "| %s %.0f m | %s | %s | %d | %d / %d / %d | %d (%d, %d) | %d (%.0f %%) | %s | %s | %s | "
-        "%.1f |\n",
+        "%s (%s; %d) | %.1f |\n",
         v.source, r.distance_m, v.extractor, Rule(v.rotation_aware), r.frames, r.ok_frames,
         r.lost_frames, r.not_initialized_frames, r.keyframes, r.keyframes_inserted,
         r.rotation_keyframes, r.map_points, 100 * r.map_points_on_surface,
@@ -52,7 +53,10 @@ std::string SimTable(const std::vector<VoRun>& runs) {
             (r.ate_alignment == "SE(3)" ? "" : " (unaligned)"),
         Metres(r.sim3_ate_rmse_m, r.sim3_ate_frames) +
             (r.sim3_alignment == "Sim(3)" ? "" : " (origin + scale)"),
-        Metres(r.odometry_ate_rmse_m, r.ok_frames >= 3 ? r.ok_frames : 0), Median(r.track_ms));
+        Metres(r.odometry_ate_rmse_m, r.ok_frames >= 3 ? r.ok_frames : 0),
+        Metres(r.keyframe_ate_rmse_m, r.keyframe_ate_count),
+        Metres(r.keyframe_odometry_ate_rmse_m, r.keyframe_ate_count), r.keyframe_ate_count,
+        Median(r.track_ms));
   }
   return md;
 }
@@ -61,7 +65,7 @@ std::string TumTable(const std::vector<VoRun>& runs) {
   std::string md =
       "| start frame | extractor | keyframe rule | frames | first OK frame | OK | LOST | not "
       "init. | resets | keyframes inserted (by rotation) | map points | Sim(3) ATE [m] (frames) "
-      "| motionless estimate's Sim(3) ATE [m] | Track median [ms] |\n"
+      "| motionless estimate's Sim(3) ATE [m] | Track median [ms, wall] |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const VoRun& v : runs) {
     const vslam::SlamEvalResult& r = v.result;
@@ -76,6 +80,65 @@ std::string TumTable(const std::vector<VoRun>& runs) {
   return md;
 }
 
+const VoRun* FindRun(const std::vector<VoRun>& runs, const std::string& source,
+                     const std::string& extractor, bool rotation_aware, int start) {
+  for (const VoRun& v : runs) {
+    if (v.source == source && v.extractor == extractor && v.rotation_aware == rotation_aware &&
+        v.start_frame == start) {
+      return &v;
+    }
+  }
+  return nullptr;
+}
+
+// Paper 002 Table 4's form: G-ORB with the standard keyframe rule against
+// I-ORB with the rotation-aware rule (the paper compares the two complete
+// systems), final-map keyframes and map points, Sim(3) ATE RMSE (monocular,
+// as the paper's ORB-SLAM runs).
+std::string OursInTable4Form(const VoReport& report) {
+  std::string md =
+      "| our sequence | keyframes G-ORB / I-ORB | map points G-ORB / I-ORB | Sim(3) ATE RMSE [m] "
+      "G-ORB / I-ORB (frames in it) | resets G-ORB / I-ORB |\n|---|---|---|---|---|\n";
+  auto row = [&](const std::string& name, const VoRun* g, const VoRun* i) {
+    if (!g || !i) return;
+    const vslam::SlamEvalResult &a = g->result, &b = i->result;
+    md += absl::StrFormat("| %s | %d / %d | %d / %d | %s (%d) / %s (%d) | %d / %d |\n", name,
+                          a.keyframes, b.keyframes, a.map_points, b.map_points,
+                          Metres(a.sim3_ate_rmse_m, a.sim3_ate_frames), a.sim3_ate_frames,
+                          Metres(b.sim3_ate_rmse_m, b.sim3_ate_frames), b.sim3_ate_frames,
+                          a.resets, b.resets);
+  };
+  for (const VoRun& v : report.sim) {
+    if (v.extractor != "G-ORB" || v.rotation_aware) continue;
+    row(absl::StrFormat("simulator %s (%.1f m)", v.source, v.result.distance_m), &v,
+        FindRun(report.sim, v.source, "I-ORB", true, 0));
+  }
+  for (const VoRun& v : report.tum) {
+    if (v.extractor != "G-ORB" || v.rotation_aware) continue;
+    row(absl::StrFormat("tum_fr1_rpy from frame %d (%d frames)", v.start_frame, v.result.frames),
+        &v, FindRun(report.tum, v.source, "I-ORB", true, v.start_frame));
+  }
+  return md;
+}
+
+// Tracking losses on TUM fr1_rpy, standard vs rotation-aware rule.
+std::string TumLossSummary(const std::vector<VoRun>& runs) {
+  std::string md =
+      "| start frame | extractor | frames | LOST standard → rotation-aware | resets | OK | keyframes "
+      "inserted (by rotation) |\n|---|---|---|---|---|---|---|\n";
+  for (const VoRun& v : runs) {
+    if (v.rotation_aware) continue;
+    const VoRun* r = FindRun(runs, v.source, v.extractor, true, v.start_frame);
+    if (!r) continue;
+    const vslam::SlamEvalResult &a = v.result, &b = r->result;
+    md += absl::StrFormat("| %d | %s | %d | %d → %d | %d → %d | %d → %d | %d (%d) → %d (%d) |\n",
+                          v.start_frame, v.extractor, a.frames, a.lost_frames, b.lost_frames,
+                          a.resets, b.resets, a.ok_frames, b.ok_frames, a.keyframes_inserted,
+                          a.rotation_keyframes, b.keyframes_inserted, b.rotation_keyframes);
+  }
+  return md;
+}
+
 // ORB-SLAM's standard rule inserts at the latest after `fps` frames: 30 at
 // TUM's 30 Hz (the simulator's 10 Hz keeps the default 10).
 constexpr int kTumMaxFrames = 30;
@@ -83,6 +146,20 @@ constexpr int kTumMaxFrames = 30;
 constexpr int kTumQuickFrames = 150;
 
 }  // namespace
+
+std::string FormatTumRun(const std::string& title, const vslam::SlamEvalResult& r) {
+  const double max_ms = r.track_ms.empty() ? 0 : *std::max_element(r.track_ms.begin(),
+                                                                    r.track_ms.end());
+  return absl::StrFormat(
+      "%s: %d frames; first OK frame %s; OK %d, LOST %d (resets %d), not initialized %d; Sim(3) "
+      "ATE RMSE %s m over %d frames (motionless estimate %s m); keyframes %d in map (%d "
+      "inserted, %d by rotation); map points %d; Track median %.1f ms, max %.1f ms",
+      title, r.frames,
+      r.first_ok_frame >= 0 ? absl::StrCat(r.first_ok_frame) : std::string("never"), r.ok_frames,
+      r.lost_frames, r.resets, r.not_initialized_frames,
+      Metres(r.sim3_ate_rmse_m, r.sim3_ate_frames), r.sim3_ate_frames, Metres(r.sim3_static_rmse_m, r.sim3_ate_frames), r.keyframes,
+      r.keyframes_inserted, r.rotation_keyframes, r.map_points, Median(r.track_ms), max_ms);
+}
 
 absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
   VoReport report;
@@ -127,10 +204,8 @@ absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
           t.vo.keyframes.max_frames = kTumMaxFrames;
           absl::StatusOr<vslam::SlamEvalResult> r = vslam::EvaluateOnTum(t);
           if (!r.ok()) return r.status();
-          log(absl::StrCat(vslam::FormatSlamEval(absl::StrCat("vo: tum_fr1_rpy from ", start, " ",
-                                                              ex, " ", Rule(rot)),
-                                                 *r),
-                           "; first OK frame ", r->first_ok_frame));
+          log(FormatTumRun(absl::StrCat("vo: tum_fr1_rpy from ", start, " ", ex, " ", Rule(rot)),
+                           *r));
           report.tum.push_back({"tum_fr1_rpy", ex, rot, start, *std::move(r)});
         }
       }
@@ -159,6 +234,15 @@ absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
       "the scale only. Lost = LOST or re-initializing after a reset.\n\n",
       o.quick ? 10.0 : 40.0);
   md += SimTable(report.sim) + "\n";
+  md += absl::StrCat(
+      "### Ours in the form of paper 002 Table 4\n\nG-ORB with the standard keyframe rule "
+      "against I-ORB with the rotation-aware rule (the paper compares the two complete "
+      "systems); keyframes and map points of the final map, Sim(3) ATE over the frames tracked "
+      "OK (TUM: the map with most OK frames). A reset starts a new map, so after one the counts "
+      "are those of the last map only, and two ATEs over different frame sets are not "
+      "comparable. Other sequences than the paper's: compare the direction of the "
+      "differences, not the values.\n\n",
+      OursInTable4Form(report), "\n");
   md += "### TUM fr1_rpy (visual only: no odometry)\n\n";
   if (report.tum.empty()) {
     md += "Skipped: the sequence folder is absent.\n\n";
@@ -174,7 +258,9 @@ absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
         "floor an estimate must beat. Paper 002 gives no figures for fr1_rpy.\n\n",
         defaults.visual_only.init_min_frames, kTumMaxFrames,
         o.quick ? "First 150 frames (5 s) only (--quick)." : "Whole sequence from each start.");
-    md += TumTable(report.tum) + "\n";
+    md += absl::StrCat("Tracking losses, standard → rotation-aware keyframe rule:\n\n",
+                       TumLossSummary(report.tum), "\nAll figures:\n\n", TumTable(report.tum),
+                       "\n");
   }
   return report;
 }

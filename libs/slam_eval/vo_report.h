@@ -48,6 +48,11 @@ struct VoReport {
   std::vector<std::string> skipped;
 };
 
+// One log line of a TUM run: only what a visual-only run on TUM measures (no
+// odometry, SE(3) ATE, surface fraction or keyframe ATE: "–" for a Sim(3)
+// ATE without frames).
+std::string FormatTumRun(const std::string& title, const vslam::SlamEvalResult& r);
+
 // Errors of the simulator, the TUM reader or the tracker options.
 absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& options);
 

@@ -34,6 +34,7 @@ TEST(VoReportTest, QuickReportAgainstTruth) {
 
   EXPECT_NE(r->markdown.find("paper 002 Table 4"), std::string::npos);
   EXPECT_NE(r->markdown.find("0.075 / 0.019"), std::string::npos);  // the paper's fr1_desk
+  EXPECT_NE(r->markdown.find("Ours in the form of paper 002 Table 4"), std::string::npos);
   ASSERT_EQ(r->sim.size(), 2u);  // hotel5 I-ORB, rotation-aware off / on
   for (const VoRun& v : r->sim) {
     const vslam::SlamEvalResult& s = v.result;
@@ -54,6 +55,19 @@ TEST(VoReportTest, QuickReportAgainstTruth) {
     return;
   }
   ASSERT_EQ(r->tum.size(), 2u);
+  // TUM has no odometry: neither the log nor the TUM table shows an odometry
+  // figure (it used to print "odometry only 0.000 m").
+  std::istringstream lines(log.str());
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("vo: tum_fr1_rpy", 0) != 0) continue;
+    EXPECT_EQ(line.find("odometry"), std::string::npos) << line;
+    EXPECT_EQ(line.find("surface"), std::string::npos) << line;
+  }
+  const std::string tum_md = r->markdown.substr(r->markdown.find("### TUM fr1_rpy"));
+  EXPECT_EQ(tum_md.find("odometry ATE"), std::string::npos);
+  // The loss summary pairs the two keyframe rules of each start / extractor.
+  EXPECT_NE(tum_md.find("Tracking losses, standard → rotation-aware"), std::string::npos);
+  EXPECT_NE(tum_md.find("| 0 | G-ORB | 150 | "), std::string::npos) << tum_md;
   for (const VoRun& v : r->tum) {
     const vslam::SlamEvalResult& s = v.result;
     SCOPED_TRACE(std::string("tum ") + (v.rotation_aware ? "rotation" : "standard"));
@@ -66,6 +80,18 @@ TEST(VoReportTest, QuickReportAgainstTruth) {
     EXPECT_GT(s.sim3_static_rmse_m, 0.0);
     EXPECT_LT(s.sim3_ate_rmse_m, s.sim3_static_rmse_m);
   }
+}
+
+// A TUM run that never initialized: no Sim(3) ATE is shown as "–", not 0.000.
+TEST(VoReportTest, TumLineHasNoFakeZeros) {
+  vslam::SlamEvalResult never;
+  never.frames = 150;
+  never.not_initialized_frames = 150;
+  const std::string line = FormatTumRun("vo: tum_fr1_rpy from 0 G-ORB standard", never);
+  EXPECT_NE(line.find("first OK frame never"), std::string::npos) << line;
+  EXPECT_NE(line.find("Sim(3) ATE RMSE – m over 0 frames"), std::string::npos) << line;
+  EXPECT_EQ(line.find("0.000"), std::string::npos) << line;
+  EXPECT_EQ(line.find("odometry"), std::string::npos) << line;
 }
 
 }  // namespace

@@ -20,6 +20,10 @@ if(TARGET signmap::optim)
   target_link_libraries(signmap_vslam PUBLIC signmap::optim)
   target_compile_definitions(signmap_vslam PRIVATE SIGNMAP_VSLAM_HAVE_OPTIM=1)
 endif()
+# SimVocabularyPath() (keyframe_bow.cc, vocabulary_lookup.h) falls back to the
+# source tree it was compiled from when SIGNMAP_SOURCE_DIR is unset.
+set_property(SOURCE keyframe_bow.cc APPEND PROPERTY COMPILE_DEFINITIONS
+             SIGNMAP_VSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 signmap_cc_library(
   NAME vslam_sim
@@ -65,6 +69,14 @@ signmap_cc_test(
   NAME vslam_relocalization_test
   SRCS relocalization_test.cc
   DEPS signmap::vslam signmap::vslam_sim
+  LABELS vslam
+)
+
+# The vocabulary lookup without SIGNMAP_SOURCE_DIR (vocabulary_lookup.h).
+signmap_cc_test(
+  NAME vslam_vocabulary_lookup_test
+  SRCS vocabulary_lookup_test.cc
+  DEPS signmap::vslam
   LABELS vslam
 )
 

@@ -18,8 +18,8 @@ namespace signmap::vslam {
 // Relative path of the simulator vocabulary inside the source tree.
 inline constexpr char kSimVocabularyRelPath[] = "libs/vslam/data/sim_orb_k8_l4.bowv";
 
-// `source_dir` + "/" + kSimVocabularyRelPath; with an empty source_dir the
-// SIGNMAP_SOURCE_DIR environment variable is used (NOT_FOUND when unset).
+// `source_dir` + "/" + kSimVocabularyRelPath; with an empty source_dir the first
+// existing SimVocabularyCandidates() file (vocabulary_lookup.h), else NOT_FOUND.
 absl::StatusOr<std::string> SimVocabularyPath(const std::string& source_dir = "");
 
 // Loads a vocabulary: the project's binary format (.bowv) or a DBoW3 file

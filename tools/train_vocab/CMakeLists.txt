@@ -5,6 +5,6 @@ signmap_cc_binary(
   NAME train_vocab
   OUTPUT_NAME signmap-train-vocab
   SRCS main.cc
-  DEPS signmap::bow signmap::bow_sim signmap::vision signmap::datasets signmap::sim
+  DEPS signmap::bow signmap::bow_sim signmap::vision signmap::datasets signmap::sim signmap::common
        absl::strings opencv_imgcodecs
 )

@@ -44,6 +44,7 @@
 #include "libs/bow/sim_frames.h"
 #include "libs/bow/vocabulary_io.h"
 #include "libs/bow/vocabulary_trainer.h"
+#include "libs/common/flag_map.h"
 #include "libs/datasets/tum_rgbd.h"
 #include "libs/sim/builtin_worlds.h"
 #include "libs/vision/orb_extractor.h"
@@ -61,23 +62,6 @@ int Usage() {
                "           [--max_iterations 15] [--weighting tf-idf] [--orb iorb|gorb] [--features 1000]\n"
                "           [--every 1] [--max_images 0]\n");
   return 2;
-}
-
-bool ParseFlags(int argc, char** argv, Flags* flags) {
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg.rfind("--", 0) != 0) return false;
-    arg = arg.substr(2);
-    const size_t eq = arg.find('=');
-    if (eq != std::string::npos) {
-      (*flags)[arg.substr(0, eq)] = arg.substr(eq + 1);
-    } else if (i + 1 < argc) {
-      (*flags)[arg] = argv[++i];
-    } else {
-      return false;
-    }
-  }
-  return true;
 }
 
 bool IntFlag(const Flags& flags, const std::string& name, int* out) {
@@ -141,7 +125,7 @@ absl::StatusOr<std::vector<std::string>> ImageList(const Flags& flags) {
 int main(int argc, char** argv) {
   cv::setNumThreads(1);
   Flags flags;
-  if (!ParseFlags(argc, argv, &flags) || !flags.count("out")) return Usage();
+  if (!signmap::ParseFlagMap(argc, argv, &flags) || !flags.count("out")) return Usage();
   const int sources = static_cast<int>(flags.count("images") + flags.count("tum_rgb") + flags.count("sim_world") +
                                        flags.count("from_dbow3"));
   if (sources != 1) {

@@ -3,5 +3,5 @@ signmap_cc_binary(
   NAME vision_eval
   OUTPUT_NAME signmap-eval-matching
   SRCS main.cc
-  DEPS signmap::slam_eval_matching absl::strings absl::str_format
+  DEPS signmap::slam_eval_matching signmap::common absl::strings absl::str_format
 )

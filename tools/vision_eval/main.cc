@@ -22,6 +22,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "libs/common/flag_map.h"
 #include "libs/slam_eval/matching_report.h"
 
 namespace {
@@ -31,24 +32,6 @@ int Usage() {
                "usage: signmap-eval-matching --data DIR --out DIR [--pairs N] [--gap K]\n"
                "           [--sim_pairs M] [--k K] [--world NAME]\n");
   return 2;
-}
-
-// Accepts "--name value" and "--name=value".
-bool ParseFlags(int argc, char** argv, std::map<std::string, std::string>* flags) {
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg.rfind("--", 0) != 0) return false;
-    arg = arg.substr(2);
-    const size_t eq = arg.find('=');
-    if (eq != std::string::npos) {
-      (*flags)[arg.substr(0, eq)] = arg.substr(eq + 1);
-    } else if (i + 1 < argc) {
-      (*flags)[arg] = argv[++i];
-    } else {
-      return false;
-    }
-  }
-  return true;
 }
 
 bool IntFlag(const std::map<std::string, std::string>& flags, const std::string& name, int* out) {
@@ -61,7 +44,7 @@ bool IntFlag(const std::map<std::string, std::string>& flags, const std::string&
 
 int main(int argc, char** argv) {
   std::map<std::string, std::string> flags;
-  if (!ParseFlags(argc, argv, &flags) || !flags.count("out")) return Usage();
+  if (!signmap::ParseFlagMap(argc, argv, &flags) || !flags.count("out")) return Usage();
   for (const auto& [name, value] : flags) {
     if (name != "data" && name != "out" && name != "pairs" && name != "gap" &&
         name != "sim_pairs" && name != "k" && name != "world") {
