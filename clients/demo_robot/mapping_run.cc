@@ -40,6 +40,20 @@ struct FrameContext {
 
 }  // namespace
 
+absl::StatusOr<std::unique_ptr<ScopedSession>> StartSession(
+    const MissionOptions& o, Services* services, const std::string& session_id,
+    v1::SessionMode mode, const v1::LaserDescription& laser, const Pose2D* initial_pose) {
+  v1::Session s;
+  s.set_robot_id(o.robot_id);
+  s.set_mode(mode);
+  s.set_map("maps/" + o.map_id);
+  *s.mutable_laser() = laser;
+  if (initial_pose != nullptr) *s.mutable_initial_pose() = ToProto(*initial_pose);
+  ASSIGN_OR_RETURN(v1::Session created, services->slam->CreateSession(session_id, s));
+  (void)created;
+  return std::make_unique<ScopedSession>(services->slam.get(), session_id);
+}
+
 absl::StatusOr<sim::LaserSimulator> MakeLaser(const sim::World& world, const MissionOptions& o,
                                               uint64_t salt) {
   sim::LaserOptions laser_opt;
@@ -89,24 +103,9 @@ absl::StatusOr<MappingSummary> RunMappingDrive(const MissionOptions& opt, const 
 
   RETURN_IF_ERROR(svc->map->RecreateMap(opt.map_id, absl::StrCat(world.name, " (demo robot)")));
   const std::string session_id = opt.map_id + "-mapping";
-  {
-    v1::Session s;
-    s.set_robot_id(opt.robot_id);
-    s.set_mode(v1::SESSION_MODE_MAPPING);
-    s.set_map("maps/" + opt.map_id);
-    *s.mutable_laser() = LaserDescriptionOf(laser.Scan(start, 0, 0), T_base_laser);
-    ASSIGN_OR_RETURN(v1::Session created, svc->slam->CreateSession(session_id, s));
-    (void)created;
-  }
-  // The session must end even when the drive fails (a robot has at most one).
-  struct SessionGuard {
-    SlamServiceClient* slam;
-    std::string id;
-    bool armed = true;
-    ~SessionGuard() {
-      if (armed) slam->DeleteSession(id).status().IgnoreError();
-    }
-  } guard{svc->slam.get(), session_id};
+  ASSIGN_OR_RETURN(std::unique_ptr<ScopedSession> session,
+                   StartSession(opt, svc, session_id, v1::SESSION_MODE_MAPPING,
+                                LaserDescriptionOf(laser.Scan(start, 0, 0), T_base_laser)));
 
   const absl::Duration stream_timeout = absl::Seconds(opt.max_drive_s * 4 + 600);
   ASSIGN_OR_RETURN(std::unique_ptr<SlamTrackStream> track,
@@ -240,7 +239,7 @@ absl::StatusOr<MappingSummary> RunMappingDrive(const MissionOptions& opt, const 
   RETURN_IF_ERROR(consume(std::move(rest)));
   out.frames_failed += static_cast<int>(pending.size());  // never answered
 
-  guard.armed = false;
+  session->Release();
   ASSIGN_OR_RETURN(v1::Session ended, svc->slam->DeleteSession(session_id));
   out.grid_version = ended.grid_version();
   out.keyframes_stored = ended.stored_keyframe_count();

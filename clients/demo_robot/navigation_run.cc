@@ -41,21 +41,11 @@ absl::StatusOr<NavigationSummary> RunNavigation(const MissionOptions& opt, const
   sim::DiffDriveRobot robot = MakeRobot(world, opt, 12, opt.localization_start);
   const Pose2D T_base_laser = laser.options().mount;
   const std::string session_id = opt.map_id + "-localization";
-  {
-    v1::Session s;
-    s.set_robot_id(opt.robot_id);
-    s.set_mode(v1::SESSION_MODE_LOCALIZATION);
-    s.set_map("maps/" + opt.map_id);
-    *s.mutable_laser() = LaserDescriptionOf(laser.Scan(opt.localization_start, 0, 0), T_base_laser);
-    *s.mutable_initial_pose() = ToProto(out.initial_guess);
-    ASSIGN_OR_RETURN(v1::Session created, svc->slam->CreateSession(session_id, s));
-    (void)created;
-  }
-  struct SessionGuard {
-    SlamServiceClient* slam;
-    std::string id;
-    ~SessionGuard() { slam->DeleteSession(id).status().IgnoreError(); }
-  } guard{svc->slam.get(), session_id};
+  ASSIGN_OR_RETURN(
+      std::unique_ptr<ScopedSession> session,
+      StartSession(opt, svc, session_id, v1::SESSION_MODE_LOCALIZATION,
+                   LaserDescriptionOf(laser.Scan(opt.localization_start, 0, 0), T_base_laser),
+                   &out.initial_guess));
   ASSIGN_OR_RETURN(
       std::unique_ptr<SlamTrackStream> track,
       SlamTrackStream::Open(svc->slam.get(), session_id, absl::Seconds(opt.max_drive_s * 4 + 600)));
