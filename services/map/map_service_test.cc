@@ -404,6 +404,28 @@ TEST_F(MapServiceTest, BadMapPointsGetTheRightStatus) {
   EXPECT_TRUE(page.next_page_token().empty());
 }
 
+// ListKeyframes refuses what ListMapPoints refuses: an unknown map, a
+// parent that is no map name, a forged page token.
+TEST_F(MapServiceTest, BadKeyframeListsGetTheRightStatus) {
+  v1::ListKeyframesRequest list;
+  v1::ListKeyframesResponse page;
+  list.set_parent("maps/nowhere");
+  EXPECT_EQ(Call(&v1::MapService::Stub::ListKeyframes, list, &page).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+  list.set_parent("buildings/x");
+  grpc::Status s = Call(&v1::MapService::Stub::ListKeyframes, list, &page);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("parent"));
+  list.set_parent("maps/office");
+  list.set_page_token("not-a-token");
+  EXPECT_EQ(Call(&v1::MapService::Stub::ListKeyframes, list, &page).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  list.clear_page_token();
+  ASSERT_TRUE(Call(&v1::MapService::Stub::ListKeyframes, list, &page).ok());
+  EXPECT_EQ(page.keyframes_size(), 0);
+  EXPECT_TRUE(page.next_page_token().empty());
+}
+
 TEST_F(MapServiceTest, OccupancyGridRoundTripsWithVersions) {
   v1::PutOccupancyGridRequest put;
   put.set_parent("maps/office");
