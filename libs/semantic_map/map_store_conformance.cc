@@ -317,6 +317,7 @@ TEST_P(MapStoreConformanceTest, KeyframeFeaturesRoundTripAndPage) {
   visual.stamp = kT0 + absl::Milliseconds(100);
   visual.pose.position_m = {1, 2, 0.3};
   visual.camera_id = "robot-1/camera";
+  visual.camera = {640, 480, 525.125, 524.875, 319.5, 239.5, {-0.25, 0.0625, 1e-3, -2e-4, 0.0}};
   for (int i = 0; i < 1000; ++i) {
     KeyframeFeature f;
     f.x_px = -0.5f + 0.637f * i;
@@ -334,6 +335,7 @@ TEST_P(MapStoreConformanceTest, KeyframeFeaturesRoundTripAndPage) {
   small.id = 3;
   small.features.resize(1);
   small.camera_id.clear();
+  small.camera.distortion.clear();
   const BatchKey key{"kf-features", 77};
   ASSERT_TRUE(store_->AddKeyframes("m", key, {laser, visual, small}, kT0).ok());
   EXPECT_TRUE(store_->AddKeyframes("m", key, {laser, visual, small}, kT0)->replayed);
@@ -359,9 +361,14 @@ TEST_P(MapStoreConformanceTest, KeyframeFeaturesRoundTripAndPage) {
     ASSERT_EQ(listed[1].features[i], visual.features[i]) << "feature " << i;
   }
   EXPECT_EQ(listed[1].pose.position_m, visual.pose.position_m);
+  EXPECT_FALSE(listed[0].camera.known());
+  EXPECT_EQ(listed[1].camera, visual.camera);
   ASSERT_EQ(listed[2].features.size(), 1u);
   EXPECT_EQ(listed[2].features[0], visual.features[0]);
+  EXPECT_EQ(listed[2].camera, small.camera);
+  EXPECT_TRUE(listed[2].camera.distortion.empty());
   EXPECT_EQ(store_->GetMap("m")->keyframe_count, 3);
+  EXPECT_EQ(store_->GetMap("m")->visual_keyframe_count, 2);  // the laser one has no features
 }
 
 TEST_P(MapStoreConformanceTest, OccupancyGridVersions) {

@@ -101,7 +101,47 @@ float GetF32(const char* p) {
   return f;
 }
 
+void PutF64(double d, std::string* out) {
+  uint64_t v;
+  std::memcpy(&v, &d, 8);
+  PutU64(v, out);
+}
+double GetF64(const char* p) {
+  const uint64_t v = GetU(p, 8);
+  double d;
+  std::memcpy(&d, &v, 8);
+  return d;
+}
+
 }  // namespace
+
+std::string PackKeyframeCamera(const KeyframeCamera& camera) {
+  std::string out;
+  if (!camera.known()) return out;
+  PutU32(camera.width_px, &out);
+  PutU32(camera.height_px, &out);
+  for (double v : {camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px}) PutF64(v, &out);
+  for (double v : camera.distortion) PutF64(v, &out);
+  return out;
+}
+
+absl::StatusOr<KeyframeCamera> UnpackKeyframeCamera(absl::string_view packed) {
+  KeyframeCamera c;
+  if (packed.empty()) return c;
+  if (packed.size() != 40 && packed.size() != 80) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("keyframe camera: ", packed.size(), " bytes; must be 0, 40 or 80"));
+  }
+  const char* p = packed.data();
+  c.width_px = static_cast<uint32_t>(GetU(p, 4));
+  c.height_px = static_cast<uint32_t>(GetU(p + 4, 4));
+  c.fx_px = GetF64(p + 8);
+  c.fy_px = GetF64(p + 16);
+  c.cx_px = GetF64(p + 24);
+  c.cy_px = GetF64(p + 32);
+  for (size_t off = 40; off < packed.size(); off += 8) c.distortion.push_back(GetF64(p + off));
+  return c;
+}
 
 std::string PackKeyframeFeatures(const std::vector<KeyframeFeature>& features) {
   std::string out;

@@ -53,6 +53,10 @@ struct MapInfo {
   // layers): lets several map-service replicas keep landmark caches
   // consistent (optimistic concurrency, see SemanticMap).
   int64_t landmark_revision = 0;
+  // Keyframes with features (the visual map; schema version 5): a
+  // slam-service refuses a second visual MAPPING session on a map where
+  // this is > 0.
+  int64_t visual_keyframe_count = 0;
 };
 
 // One OCR read of a sign, placed on the map.
@@ -145,6 +149,34 @@ std::string PackKeyframeFeatures(const std::vector<KeyframeFeature>& features);
 // INVALID_ARGUMENT when the size is not a multiple of kKeyframeFeatureBytes.
 absl::StatusOr<std::vector<KeyframeFeature>> UnpackKeyframeFeatures(absl::string_view packed);
 
+// The intrinsics of the camera that took a visual keyframe (the API's
+// KeyframeCamera): what its keypoint pixels mean. width_px == 0 = unknown
+// (a keyframe stored before schema version 5, or by a client that did not
+// say).
+struct KeyframeCamera {
+  uint32_t width_px = 0;   // image width [px]; 0 = unknown (then all else is 0)
+  uint32_t height_px = 0;  // image height [px]
+  double fx_px = 0.0, fy_px = 0.0;  // focal lengths [px]
+  double cx_px = 0.0, cy_px = 0.0;  // principal point [px]
+  // plumb_bob k1, k2, p1, p2, k3, or empty = no distortion.
+  std::vector<double> distortion;
+
+  bool known() const { return width_px != 0; }
+  bool operator==(const KeyframeCamera& o) const {
+    return width_px == o.width_px && height_px == o.height_px && fx_px == o.fx_px &&
+           fy_px == o.fy_px && cx_px == o.cx_px && cy_px == o.cy_px &&
+           distortion == o.distortion;
+  }
+};
+
+// The stores' form of a KeyframeCamera (one BLOB / BYTEA), little-endian:
+// uint32 width_px, uint32 height_px, float64 fx_px, fy_px, cx_px, cy_px,
+// then 0 or 5 float64 distortion coefficients (40 or 80 bytes). Empty =
+// unknown.
+std::string PackKeyframeCamera(const KeyframeCamera& camera);
+// INVALID_ARGUMENT when the size is neither 0, 40 nor 80 bytes.
+absl::StatusOr<KeyframeCamera> UnpackKeyframeCamera(absl::string_view packed);
+
 // A keyframe of the visual map.
 struct Keyframe {
   int64_t id = 0;                        // chosen by the SLAM session, > 0, unique per map
@@ -158,6 +190,7 @@ struct Keyframe {
   // laser keyframe (whose pose is T_map_base) or one stored without them.
   std::vector<KeyframeFeature> features;
   std::string camera_id;  // camera that took it; empty = unknown
+  KeyframeCamera camera;  // its intrinsics; unknown when !camera.known()
 };
 
 // Bytes of a map point's binary descriptor: the 256-bit rBRIEF descriptor

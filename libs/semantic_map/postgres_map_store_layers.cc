@@ -53,6 +53,13 @@ absl::StatusOr<BatchWriteResult> PostgresMapStore::AddKeyframes(
   for (const Keyframe& k : keyframes) result.ids.push_back(k.id);
   RETURN_IF_ERROR(FinishRequest(map_id, key, result.ids));
   RETURN_IF_ERROR(TouchMap(map_id, now, 0, 0, static_cast<int64_t>(keyframes.size()), 0));
+  if (const int64_t visual = CountVisual(keyframes); visual > 0) {
+    RETURN_IF_ERROR(conn_
+                        ->Exec("UPDATE maps SET visual_keyframe_count = visual_keyframe_count + "
+                               "$1 WHERE map_id = $2",
+                               Params().Int(visual).Text(map_id), "count visual keyframes")
+                        .status());
+  }
   RETURN_IF_ERROR(txn->Commit());
   return result;
 }

@@ -226,12 +226,14 @@ TEST_F(PostgresMapStoreTest, Version3DatabaseMigratesKeepingRows) {
     k.scene_label = "corridor";
     ASSERT_TRUE((*store)->AddKeyframes("office", {"old-kf", 5}, {k}, kT0).ok());
   }
-  ASSERT_EQ(PostgresMapStore::SchemaVersion(), 4);
+  ASSERT_EQ(PostgresMapStore::SchemaVersion(), 5);
   {
     auto conn = pg::Conn::Connect(url_, 10, "test");
     ASSERT_TRUE(conn.ok());
     ASSERT_TRUE((*conn)
-                    ->ExecScript("ALTER TABLE keyframes DROP COLUMN features;"
+                    ->ExecScript("ALTER TABLE keyframes DROP COLUMN camera;"
+                                 "ALTER TABLE maps DROP COLUMN visual_keyframe_count;"
+                                 "ALTER TABLE keyframes DROP COLUMN features;"
                                  "ALTER TABLE keyframes DROP COLUMN camera_id;"
                                  "UPDATE schema_version SET version = 3",
                                  "downgrade")
@@ -257,6 +259,64 @@ TEST_F(PostgresMapStoreTest, Version3DatabaseMigratesKeepingRows) {
   ASSERT_EQ(page->items.size(), 2u);
   EXPECT_EQ(page->items[1].features, v.features);
   EXPECT_EQ(page->items[1].camera_id, "cam");
+}
+
+// A database of schema version 4 (features, but no camera intrinsics and no
+// visual keyframe count): migration 5's columns dropped, version 4.
+// Opening it migrates, keeps every row (features equal), counts the visual
+// keyframes already stored, and new keyframes keep their intrinsics.
+TEST_F(PostgresMapStoreTest, Version4DatabaseMigratesKeepingRows) {
+  Keyframe laser, visual;
+  laser.id = 1;
+  laser.stamp = kT0;
+  visual.id = 2;
+  visual.stamp = kT0 + absl::Seconds(1);
+  visual.camera_id = "robot-a/camera";
+  visual.features.resize(3);
+  for (size_t i = 0; i < visual.features.size(); ++i) {
+    visual.features[i].x_px = 10.25f * static_cast<float>(i + 1);
+    visual.features[i].map_point_id = static_cast<int64_t>(i);
+    visual.features[i].descriptor.assign(kKeyframeDescriptorBytes, static_cast<char>('a' + i));
+  }
+  {
+    auto store = PostgresMapStore::Open({url_});
+    ASSERT_TRUE(store.ok()) << store.status();
+    ASSERT_TRUE((*store)->CreateMap(Map("office"), kT0).ok());
+    ASSERT_TRUE((*store)->AddKeyframes("office", {"v4-kf", 9}, {laser, visual}, kT0).ok());
+  }
+  {
+    auto conn = pg::Conn::Connect(url_, 10, "test");
+    ASSERT_TRUE(conn.ok());
+    ASSERT_TRUE((*conn)
+                    ->ExecScript("ALTER TABLE keyframes DROP COLUMN camera;"
+                                 "ALTER TABLE maps DROP COLUMN visual_keyframe_count;"
+                                 "UPDATE schema_version SET version = 4",
+                                 "downgrade")
+                    .ok());
+  }
+  auto store = PostgresMapStore::Open({url_});
+  ASSERT_TRUE(store.ok()) << store.status();
+  absl::StatusOr<MapInfo> info = (*store)->GetMap("office");
+  ASSERT_TRUE(info.ok()) << info.status();
+  EXPECT_EQ(info->keyframe_count, 2);
+  EXPECT_EQ(info->visual_keyframe_count, 1);  // counted by the migration
+  absl::StatusOr<Page<Keyframe>> page = (*store)->ListKeyframes("office", {10, ""});
+  ASSERT_TRUE(page.ok()) << page.status();
+  ASSERT_EQ(page->items.size(), 2u);
+  EXPECT_TRUE(page->items[0].features.empty());
+  EXPECT_EQ(page->items[1].features, visual.features);
+  EXPECT_EQ(page->items[1].camera_id, "robot-a/camera");
+  EXPECT_FALSE(page->items[1].camera.known());
+  EXPECT_TRUE((*store)->AddKeyframes("office", {"v4-kf", 9}, {laser, visual}, kT0)->replayed);
+  Keyframe with_camera = visual;
+  with_camera.id = 3;
+  with_camera.camera = {640, 480, 525.0, 526.5, 319.5, 239.25, {0.1, -0.2, 0.001, 0.002, 0.03}};
+  ASSERT_TRUE((*store)->AddKeyframes("office", {}, {with_camera}, kT0).ok());
+  page = (*store)->ListKeyframes("office", {10, ""});
+  ASSERT_TRUE(page.ok()) << page.status();
+  ASSERT_EQ(page->items.size(), 3u);
+  EXPECT_EQ(page->items[2].camera, with_camera.camera);
+  EXPECT_EQ((*store)->GetMap("office")->visual_keyframe_count, 2);
 }
 
 TEST_F(PostgresMapStoreTest, ReconnectsAfterTheConnectionIsKilled) {

@@ -9,6 +9,7 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "libs/common/status_macros.h"
+#include "libs/semantic_map/page_token.h"
 #include "libs/semantic_map/validation.h"
 
 namespace signmap::semantic_map {
@@ -460,6 +461,7 @@ absl::StatusOr<BatchWriteResult> SemanticMap::AddKeyframes(absl::string_view map
     // features existed still match a replay.
     if (!k.features.empty()) fingerprint.Add(PackKeyframeFeatures(k.features));
     if (!k.camera_id.empty()) fingerprint.Add(absl::string_view("camera_id:" + k.camera_id));
+    if (k.camera.known()) fingerprint.Add(absl::string_view("camera:" + PackKeyframeCamera(k.camera)));
   }
   return store_->AddKeyframes(map_id, {std::string(request_id), fingerprint.value()}, keyframes,
                               clock_());
@@ -473,6 +475,11 @@ absl::StatusOr<Page<Keyframe>> SemanticMap::ListKeyframes(absl::string_view map_
   page = NormalizePage(std::move(page));
   page.page_size = std::min(page.page_size, kMaxKeyframePageSize);
   return store_->ListKeyframes(map_id, page);
+}
+
+std::string SemanticMap::KeyframePageTokenAfter(absl::string_view map_id, int64_t keyframe_id) {
+  // The stores' keyframe scope (sqlite/postgres ListKeyframes).
+  return EncodePageToken(absl::StrCat("keyframes/", map_id), keyframe_id);
 }
 
 absl::StatusOr<BatchWriteResult> SemanticMap::AddMapPoints(absl::string_view map_id,

@@ -135,6 +135,11 @@ class SemanticMap {
   // Pages of at most kMaxKeyframePageSize keyframes (they carry features).
   absl::StatusOr<Page<Keyframe>> ListKeyframes(absl::string_view map_id, PageRequest page);
   static constexpr int kMaxKeyframePageSize = 100;
+  // The next_page_token of a ListKeyframes page that a caller cut short
+  // after keyframe `keyframe_id` (e.g. to bound the encoded page size): the
+  // next page starts with the first keyframe after it. The stores issue the
+  // same tokens.
+  static std::string KeyframePageTokenAfter(absl::string_view map_id, int64_t keyframe_id);
   absl::StatusOr<BatchWriteResult> AddMapPoints(absl::string_view map_id,
                                                 absl::string_view request_id,
                                                 std::vector<MapPoint> points);

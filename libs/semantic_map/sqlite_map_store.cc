@@ -75,6 +75,13 @@ CREATE TABLE write_requests (
       // empty = none) and the camera id (empty = unknown).
       "ALTER TABLE keyframes ADD COLUMN features BLOB NOT NULL DEFAULT x'';"
       "ALTER TABLE keyframes ADD COLUMN camera_id TEXT NOT NULL DEFAULT '';",
+      // 5: the camera intrinsics of a visual keyframe (PackKeyframeCamera's
+      // layout, map_types.h; empty = unknown) and the count of keyframes
+      // with features per map, counted for the rows already stored.
+      "ALTER TABLE keyframes ADD COLUMN camera BLOB NOT NULL DEFAULT x'';"
+      "ALTER TABLE maps ADD COLUMN visual_keyframe_count INTEGER NOT NULL DEFAULT 0;"
+      "UPDATE maps SET visual_keyframe_count = (SELECT COUNT(*) FROM keyframes k "
+      "WHERE k.map_id = maps.map_id AND length(k.features) > 0);",
   };
   return *kMigrations;
 }

@@ -43,6 +43,12 @@ absl::StatusOr<BatchWriteResult> SqliteMapStore::AddKeyframes(
   }
   RETURN_IF_ERROR(RecordRequest(map_id, "keyframes", key, result.ids));
   RETURN_IF_ERROR(TouchMap(map_id, now, 0, 0, static_cast<int64_t>(keyframes.size()), 0));
+  if (const int64_t visual = CountVisual(keyframes); visual > 0) {
+    ASSIGN_OR_RETURN(auto u, db_->Prepare("UPDATE maps SET visual_keyframe_count = "
+                                          "visual_keyframe_count + ? WHERE map_id = ?"));
+    u->Bind(1, visual).BindText(2, map_id);
+    RETURN_IF_ERROR(u->Run());
+  }
   RETURN_IF_ERROR(txn->Commit());
   return result;
 }

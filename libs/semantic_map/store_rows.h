@@ -108,7 +108,7 @@ constexpr int ColumnCount(const char* columns) {
 // Columns of `maps`, in ReadMap's order.
 inline constexpr char kMapColumns[] =
     "map_id, display_name, create_us, update_us, observation_count, landmark_count, "
-    "keyframe_count, map_point_count, grid_version, landmark_revision";
+    "keyframe_count, map_point_count, grid_version, landmark_revision, visual_keyframe_count";
 // Columns of `text_observations`, in ReadObservation's order.
 inline constexpr char kObservationColumns[] =
     "id, text, confidence, cam_x, cam_y, cam_z, cam_qw, cam_qx, cam_qy, cam_qz, x, y, z, nx, ny, "
@@ -133,8 +133,9 @@ inline constexpr char kLandmarkInsertColumns[] =
 inline constexpr char kKeyframeColumns[] = "id, stamp_us, x, y, z, qw, qx, qy, qz";
 inline constexpr int kKeyframeColumnCount = ColumnCount(kKeyframeColumns);
 // Columns of `keyframes` after the bag-of-words and scene columns, in
-// BindKeyframeFeatures' / ReadKeyframeFeatures' order (schema version 4).
-inline constexpr char kKeyframeFeatureColumns[] = "features, camera_id";
+// BindKeyframeFeatures' / ReadKeyframeFeatures' order (features and
+// camera_id since schema version 4, camera since 5).
+inline constexpr char kKeyframeFeatureColumns[] = "features, camera_id, camera";
 // Scalar columns of `map_points`, in ReadMapPoint's order; the stores
 // append keyframe_ids and descriptor.
 inline constexpr char kMapPointColumns[] = "id, x, y, z";
@@ -172,6 +173,7 @@ MapInfo ReadMap(const Row& r) {
   m.map_point_count = r.Int(7);
   m.occupancy_grid_version = r.Int(8);
   m.landmark_revision = r.Int(9);
+  m.visual_keyframe_count = r.Int(10);
   return m;
 }
 
@@ -291,10 +293,11 @@ void BindKeyframePose(absl::string_view map_id, const Keyframe& k, Values& v) {
   v.Double(q.w()).Double(q.x()).Double(q.y()).Double(q.z());
 }
 
-// kKeyframeFeatureColumns: the packed features (map_types.h) and camera id.
+// kKeyframeFeatureColumns: the packed features (map_types.h), the camera id
+// and the packed camera intrinsics.
 template <typename Values>
 void BindKeyframeFeatures(const Keyframe& k, Values& v) {
-  v.Bytes(PackKeyframeFeatures(k.features)).Text(k.camera_id);
+  v.Bytes(PackKeyframeFeatures(k.features)).Text(k.camera_id).Bytes(PackKeyframeCamera(k.camera));
 }
 
 // Reads kKeyframeFeatureColumns starting at `column`; DATA_LOSS naming the
@@ -308,7 +311,20 @@ absl::Status ReadKeyframeFeatures(const Row& r, int column, Keyframe* k) {
   }
   k->features = *std::move(features);
   k->camera_id = r.Text(column + 1);
+  absl::StatusOr<KeyframeCamera> camera = UnpackKeyframeCamera(r.Blob(column + 2));
+  if (!camera.ok()) {
+    return absl::DataLossError(
+        absl::StrCat("keyframe ", k->id, ": stored ", camera.status().message()));
+  }
+  k->camera = *std::move(camera);
   return absl::OkStatus();
+}
+
+// Keyframes with features (MapInfo::visual_keyframe_count counts them).
+inline int64_t CountVisual(const std::vector<Keyframe>& keyframes) {
+  int64_t n = 0;
+  for (const Keyframe& k : keyframes) n += k.features.empty() ? 0 : 1;
+  return n;
 }
 
 template <typename Values>

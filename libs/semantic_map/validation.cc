@@ -127,6 +127,36 @@ absl::Status CheckFeatures(const std::string& at, const std::vector<KeyframeFeat
   return absl::OkStatus();
 }
 
+// A keyframe's camera intrinsics, "<at>.camera.<field>: …". All zeros =
+// unknown (allowed).
+absl::Status CheckCamera(const std::string& at, const KeyframeCamera& c) {
+  const bool all_zero = c.width_px == 0 && c.height_px == 0 && c.fx_px == 0 && c.fy_px == 0 &&
+                        c.cx_px == 0 && c.cy_px == 0 && c.distortion.empty();
+  if (all_zero) return absl::OkStatus();
+  const std::string ca = at + ".camera";
+  constexpr uint32_t kMaxSide = 65536;
+  if (c.width_px < 1 || c.width_px > kMaxSide) {
+    return Invalid(ca + ".width_px", absl::StrCat("must be in [1, 65536], got ", c.width_px));
+  }
+  if (c.height_px < 1 || c.height_px > kMaxSide) {
+    return Invalid(ca + ".height_px", absl::StrCat("must be in [1, 65536], got ", c.height_px));
+  }
+  if (!(std::isfinite(c.fx_px) && c.fx_px > 0)) return Invalid(ca + ".fx_px", "must be finite and > 0");
+  if (!(std::isfinite(c.fy_px) && c.fy_px > 0)) return Invalid(ca + ".fy_px", "must be finite and > 0");
+  if (!std::isfinite(c.cx_px)) return Invalid(ca + ".cx_px", "must be finite");
+  if (!std::isfinite(c.cy_px)) return Invalid(ca + ".cy_px", "must be finite");
+  if (!c.distortion.empty() && c.distortion.size() != 5) {
+    return Invalid(ca + ".distortion",
+                   absl::StrCat(c.distortion.size(), " values; must be empty or k1, k2, p1, p2, k3"));
+  }
+  for (size_t d = 0; d < c.distortion.size(); ++d) {
+    if (!std::isfinite(c.distortion[d])) {
+      return Invalid(absl::StrCat(ca, ".distortion[", d, "]"), "must be finite");
+    }
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::Status ValidateKeyframes(std::vector<Keyframe>* keyframes, int max_batch_size) {
@@ -143,6 +173,7 @@ absl::Status ValidateKeyframes(std::vector<Keyframe>* keyframes, int max_batch_s
     }
     if (k.camera_id.size() > 256) return Invalid(at + ".camera_id", "longer than 256 bytes");
     RETURN_IF_ERROR(CheckFeatures(at, k.features));
+    RETURN_IF_ERROR(CheckCamera(at, k.camera));
     std::sort(k.bow_vector.begin(), k.bow_vector.end());
     for (size_t w = 0; w < k.bow_vector.size(); ++w) {
       const std::string word = absl::StrCat(at, ".bow_vector[", w, "]");

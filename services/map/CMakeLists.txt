@@ -34,3 +34,12 @@ signmap_cc_test(
 target_compile_definitions(map_durability_test PRIVATE
   SIGNMAP_MAP_SERVICE_BINARY="$<TARGET_FILE:signmap-map-service>")
 add_dependencies(map_durability_test signmap-map-service)
+
+# Keyframe pages cut by size (keyframes with 10,000 features through a
+# default 4 MiB channel), page tokens, and keyframe camera intrinsics.
+signmap_cc_test(
+  NAME map_service_keyframes_test
+  SRCS map_service_keyframes_test.cc
+  DEPS signmap::map_service_lib signmap::server_runtime
+  LABELS integration
+)

@@ -96,6 +96,7 @@ void ToProto(const semantic_map::MapInfo& map, v1::Map* out) {
   out->set_keyframe_count(map.keyframe_count);
   out->set_occupancy_grid_version(map.occupancy_grid_version);
   out->set_map_point_count(map.map_point_count);
+  out->set_visual_keyframe_count(map.visual_keyframe_count);
 }
 
 absl::StatusOr<semantic_map::TextObservation> FromProto(const v1::TextObservation& in,
@@ -169,6 +170,16 @@ semantic_map::Keyframe FromProto(const v1::Keyframe& in) {
   k.scene_label = in.scene_label();
   k.scene_activity = in.scene_activity();
   k.camera_id = in.camera_id();
+  if (in.has_camera()) {
+    const v1::KeyframeCamera& c = in.camera();
+    k.camera.width_px = c.width_px();
+    k.camera.height_px = c.height_px();
+    k.camera.fx_px = c.fx_px();
+    k.camera.fy_px = c.fy_px();
+    k.camera.cx_px = c.cx_px();
+    k.camera.cy_px = c.cy_px();
+    k.camera.distortion.assign(c.distortion().begin(), c.distortion().end());
+  }
   k.features.reserve(in.features_size());
   for (const v1::KeyframeFeature& f : in.features()) {
     semantic_map::KeyframeFeature g;
@@ -197,6 +208,16 @@ void ToProto(const semantic_map::Keyframe& in, absl::string_view map_id, v1::Key
   out->set_scene_label(in.scene_label);
   out->set_scene_activity(in.scene_activity);
   out->set_camera_id(in.camera_id);
+  if (in.camera.known()) {
+    v1::KeyframeCamera* c = out->mutable_camera();
+    c->set_width_px(in.camera.width_px);
+    c->set_height_px(in.camera.height_px);
+    c->set_fx_px(in.camera.fx_px);
+    c->set_fy_px(in.camera.fy_px);
+    c->set_cx_px(in.camera.cx_px);
+    c->set_cy_px(in.camera.cy_px);
+    for (double d : in.camera.distortion) c->add_distortion(d);
+  }
   out->mutable_features()->Reserve(static_cast<int>(in.features.size()));
   for (const semantic_map::KeyframeFeature& f : in.features) {
     v1::KeyframeFeature* g = out->add_features();

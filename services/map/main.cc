@@ -9,6 +9,7 @@
 // …; see --help). SIGTERM/SIGINT shut down gracefully. Exit codes: 0 after a
 // clean shutdown, 1 for bad flags, 2 when the database cannot be opened
 // (including a failed integrity check), 3 when the server cannot start.
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,6 +51,8 @@ int main(int argc, char** argv) {
   std::string db_url;
   sm::SemanticMapOptions map_options;
   std::string port_file;
+  int64_t max_keyframe_page_bytes =
+      static_cast<int64_t>(signmap::map_service::MapServiceOptions{}.max_keyframe_page_bytes);
 
   rt::FlagSet flags(
       "signmap-map-service",
@@ -70,6 +73,9 @@ int main(int argc, char** argv) {
                "Score per end-gap character: 0 = paper 001's text (partial reads merge), "
                "-2 = its footnote 5.");
   flags.AddString("port_file", &port_file, "If set, the bound gRPC port is written here.");
+  flags.AddInt64("max_keyframe_page_bytes", &max_keyframe_page_bytes,
+                 "ListKeyframes pages end before passing this encoded size [bytes] (at least "
+                 "one keyframe each); the default 3 MiB fits gRPC's default 4 MiB limit.");
   if (std::optional<int> exit_code =
           rt::ParseCommandLine(&flags, "signmap-map-service", argc, argv)) {
     return *exit_code;
@@ -101,7 +107,14 @@ int main(int argc, char** argv) {
     log.Error("invalid options", {{"error", map.status().ToString()}});
     return 1;
   }
-  signmap::map_service::MapServiceImpl service(map->get());
+  signmap::map_service::MapServiceOptions service_options;
+  service_options.max_keyframe_page_bytes =
+      static_cast<size_t>(std::max<int64_t>(0, max_keyframe_page_bytes));
+  if (absl::Status s = service_options.Validate(); !s.ok()) {
+    log.Error("invalid options", {{"error", std::string(s.message())}});
+    return 1;
+  }
+  signmap::map_service::MapServiceImpl service(map->get(), service_options);
 
   // Logged before ServiceHost::Start() (which then logs "serving" with the
   // bound port), so apply --log_level now; Start() rejects a bad value.

@@ -1,6 +1,7 @@
 #include "services/map/map_service.h"
 
 #include "absl/strings/str_cat.h"
+#include "google/protobuf/io/coded_stream.h"
 #include "services/map/conversions.h"
 
 namespace signmap::map_service {
@@ -18,7 +19,18 @@ namespace {
 
 using semantic_map::PageRequest;
 
+// Room left in a keyframe page for next_page_token (a base64 token of
+// "keyframes/<map>\n<id>" is under 120 bytes) and the field tags.
+constexpr size_t kPageTokenReserveBytes = 256;
+
 }  // namespace
+
+absl::Status MapServiceOptions::Validate() const {
+  if (max_keyframe_page_bytes < (64u << 10) || max_keyframe_page_bytes > (64u << 20)) {
+    return absl::InvalidArgumentError("max_keyframe_page_bytes: must be in [64 KiB, 64 MiB]");
+  }
+  return absl::OkStatus();
+}
 
 grpc::Status MapServiceImpl::CreateMap(grpc::ServerContext*, const v1::CreateMapRequest* request,
                                        v1::CreateMapResponse* response) {
@@ -192,7 +204,24 @@ grpc::Status MapServiceImpl::ListKeyframes(grpc::ServerContext*,
   SIGNMAP_RPC_ASSIGN_OR_RETURN(const std::string map_id, ParseMapName(request->parent(), "parent"));
   SIGNMAP_RPC_ASSIGN_OR_RETURN(
       auto page, map_->ListKeyframes(map_id, {request->page_size(), request->page_token()}));
-  for (const auto& k : page.items) ToProto(k, map_id, response->add_keyframes());
+  // Cut the page by its encoded size too: keyframes carry up to 10,000
+  // features (~600 kB), so 100 of them could pass any message limit. The
+  // token then continues after the last keyframe sent.
+  size_t bytes = 0;
+  for (size_t i = 0; i < page.items.size(); ++i) {
+    v1::Keyframe k;
+    ToProto(page.items[i], map_id, &k);
+    const size_t size = k.ByteSizeLong();
+    const size_t field_bytes =
+        1 + google::protobuf::io::CodedOutputStream::VarintSize64(size) + size;
+    if (i > 0 && bytes + field_bytes + kPageTokenReserveBytes > options_.max_keyframe_page_bytes) {
+      response->set_next_page_token(semantic_map::SemanticMap::KeyframePageTokenAfter(
+          map_id, page.items[i - 1].id));
+      return grpc::Status::OK;
+    }
+    bytes += field_bytes;
+    *response->add_keyframes() = std::move(k);
+  }
   response->set_next_page_token(page.next_page_token);
   return grpc::Status::OK;
 }

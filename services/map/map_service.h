@@ -12,9 +12,22 @@
 
 namespace signmap::map_service {
 
+// What the adapter itself decides (everything else is SemanticMap's).
+struct MapServiceOptions {
+  // A ListKeyframes page ends before the keyframe that would take the
+  // encoded response above this [bytes] (at least one keyframe is always
+  // sent). 3 MiB keeps pages under gRPC's default 4 MiB receive limit, so
+  // clients with default channel settings (buf curl, grpcurl) can read them.
+  size_t max_keyframe_page_bytes = 3u << 20;
+  // INVALID_ARGUMENT naming the field unless in [64 KiB, 64 MiB].
+  absl::Status Validate() const;
+};
+
 class MapServiceImpl final : public v1::MapService::Service {
  public:
-  explicit MapServiceImpl(semantic_map::SemanticMap* map) : map_(map) {}
+  // `options` must be valid (Validate()).
+  explicit MapServiceImpl(semantic_map::SemanticMap* map, MapServiceOptions options = {})
+      : map_(map), options_(options) {}
 
   grpc::Status CreateMap(grpc::ServerContext* context, const v1::CreateMapRequest* request,
                          v1::CreateMapResponse* response) override;
@@ -63,6 +76,7 @@ class MapServiceImpl final : public v1::MapService::Service {
 
  private:
   semantic_map::SemanticMap* const map_;
+  const MapServiceOptions options_;
 };
 
 }  // namespace signmap::map_service

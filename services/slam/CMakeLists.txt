@@ -4,8 +4,9 @@
 signmap_cc_library(
   NAME slam_service_lib
   SRCS slam_session.cc slam_session_camera.cc camera_stream.cc camera_image.cc slam_service.cc
-       map_client.cc conversions.cc
+       map_client.cc conversions.cc visual_map_check.cc slam_service_guards.cc
   HDRS slam_session.h camera_stream.h camera_image.h slam_service.h map_client.h conversions.h
+       visual_map_check.h
   DEPS signmap::laser signmap::vslam signmap::bow signmap::proto_slam signmap::proto_map
        signmap::proto_ocr signmap::server_runtime gRPC::grpc++ opencv_imgcodecs opencv_imgproc
        absl::status absl::statusor absl::strings absl::str_format absl::synchronization
@@ -78,5 +79,17 @@ signmap_cc_test(
   SRCS slam_service_localization_test.cc
   DEPS signmap::slam_service_lib signmap::map_service_lib signmap::server_runtime_testing
        signmap::laser_test_util signmap::vslam_sim opencv_imgcodecs opencv_imgproc
+  LABELS integration
+)
+
+# The guards around a stored visual map: a LOCALIZATION camera that differs
+# from the mapping camera, a second MAPPING session on a map with a visual
+# map or beside a live camera MAPPING session, a visual map stored
+# meanwhile — each refused naming the field, the stored map byte-identical.
+signmap_cc_test(
+  NAME slam_service_visual_map_test
+  SRCS slam_service_visual_map_test.cc
+  DEPS signmap::slam_service_lib signmap::map_service_lib signmap::server_runtime_testing
+       signmap::laser_test_util opencv_imgcodecs opencv_imgproc
   LABELS integration
 )

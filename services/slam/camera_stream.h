@@ -118,6 +118,9 @@ struct VisualMapExport {
   std::vector<Keyframe> keyframes;  // by id
   std::vector<Point> points;        // by id
   std::string camera_id;            // map-service Keyframe.camera_id; empty = unknown
+  // The camera's intrinsics, stored with every keyframe (KeyframeCamera);
+  // uncalibrated (fx == 0) = not stored.
+  CameraIntrinsics intrinsics{0, 0, 0.0, 0.0, 0.0, 0.0};
 };
 
 struct PlaceCandidate {

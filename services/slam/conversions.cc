@@ -319,6 +319,7 @@ void SessionStateToProto(const SessionState& s, v1::Session* out) {
   out->set_streaming(s.streaming);
   if (s.config.camera) {
     CameraToProto(*s.config.camera, out->mutable_camera());
+    out->mutable_camera()->set_camera_id(s.config.camera_id);
     out->set_camera_frame_count(s.camera_frame_count);
     out->set_camera_tracked_frame_count(s.camera_tracked_count);
     out->mutable_camera_tracking_status()->set_state(CameraStateToProto(s.camera_state));

@@ -19,7 +19,7 @@ absl::Status FromGrpc(const grpc::Status& s, const std::string& call) {
 
 // One exported keyframe with its features, keypoint by keypoint.
 void VisualKeyframeToProto(const VisualMapExport::Keyframe& k, const std::string& camera_id,
-                           v1::Keyframe* out) {
+                           const CameraIntrinsics& intrinsics, v1::Keyframe* out) {
   out->set_keyframe_id(k.id);
   *out->mutable_stamp() = StampToProto(k.stamp_ns);
   Pose3ToProto(k.T_map_camera, out->mutable_pose());
@@ -29,6 +29,20 @@ void VisualKeyframeToProto(const VisualMapExport::Keyframe& k, const std::string
     b->set_weight(e.weight);
   }
   out->set_camera_id(camera_id);
+  if (intrinsics.IsCalibrated()) {
+    v1::KeyframeCamera* c = out->mutable_camera();
+    c->set_width_px(static_cast<uint32_t>(intrinsics.width_px));
+    c->set_height_px(static_cast<uint32_t>(intrinsics.height_px));
+    c->set_fx_px(intrinsics.fx);
+    c->set_fy_px(intrinsics.fy);
+    c->set_cx_px(intrinsics.cx);
+    c->set_cy_px(intrinsics.cy);
+    if (intrinsics.HasDistortion()) {
+      for (double d : {intrinsics.k1, intrinsics.k2, intrinsics.p1, intrinsics.p2, intrinsics.k3}) {
+        c->add_distortion(d);
+      }
+    }
+  }
   const bool descriptors_ok = k.descriptors.type() == CV_8UC1 && k.descriptors.cols == 32 &&
                               static_cast<size_t>(k.descriptors.rows) == k.keypoints.size() &&
                               k.map_point_ids.size() == k.keypoints.size();
@@ -49,6 +63,50 @@ void VisualKeyframeToProto(const VisualMapExport::Keyframe& k, const std::string
   }
 }
 
+// The stored intrinsics of a keyframe (all zeros = unknown).
+bool IntrinsicsFromProto(const v1::Keyframe& k, CameraIntrinsics* out) {
+  if (!k.has_camera() || k.camera().width_px() == 0) return false;
+  const v1::KeyframeCamera& c = k.camera();
+  *out = CameraIntrinsics{};
+  out->width_px = static_cast<int>(c.width_px());
+  out->height_px = static_cast<int>(c.height_px());
+  out->fx = c.fx_px();
+  out->fy = c.fy_px();
+  out->cx = c.cx_px();
+  out->cy = c.cy_px();
+  if (c.distortion_size() == 5) {
+    out->k1 = c.distortion(0);
+    out->k2 = c.distortion(1);
+    out->p1 = c.distortion(2);
+    out->p2 = c.distortion(3);
+    out->k3 = c.distortion(4);
+  }
+  return true;
+}
+
+bool SameIntrinsics(const CameraIntrinsics& a, const CameraIntrinsics& b) {
+  return a.width_px == b.width_px && a.height_px == b.height_px && a.fx == b.fx && a.fy == b.fy &&
+         a.cx == b.cx && a.cy == b.cy && a.k1 == b.k1 && a.k2 == b.k2 && a.p1 == b.p1 &&
+         a.p2 == b.p2 && a.k3 == b.k3;
+}
+
+// Adds keyframe `k`'s camera to `cameras` (a new entry per distinct camera).
+void CollectCamera(const v1::Keyframe& k, std::vector<StoredCamera>* cameras) {
+  StoredCamera c;
+  c.camera_id = k.camera_id();
+  c.intrinsics_known = IntrinsicsFromProto(k, &c.intrinsics);
+  for (StoredCamera& e : *cameras) {
+    if (e.camera_id == c.camera_id && e.intrinsics_known == c.intrinsics_known &&
+        (!c.intrinsics_known || SameIntrinsics(e.intrinsics, c.intrinsics))) {
+      ++e.keyframes;
+      return;
+    }
+  }
+  c.first_keyframe_id = k.keyframe_id();
+  c.keyframes = 1;
+  cameras->push_back(std::move(c));
+}
+
 }  // namespace
 
 void MapClient::SetDeadline(grpc::ClientContext* context) const {
@@ -64,11 +122,18 @@ absl::StatusOr<MapClient::MapCounts> MapClient::EnsureMap(const std::string& map
     request.set_map_id(map_id);
     v1::CreateMapResponse response;
     const grpc::Status s = stub_->CreateMap(&context, request, &response);
-    if (s.ok()) return MapCounts{response.map().keyframe_count(), response.map().map_point_count()};
+    if (s.ok()) {
+      return MapCounts{response.map().keyframe_count(), response.map().map_point_count(),
+                       response.map().visual_keyframe_count()};
+    }
     if (s.error_code() != grpc::StatusCode::ALREADY_EXISTS) {
       return FromGrpc(s, absl::StrCat("CreateMap(", map_id, ")"));
     }
   }
+  return GetCounts(map_id);
+}
+
+absl::StatusOr<MapClient::MapCounts> MapClient::GetCounts(const std::string& map_id) {
   grpc::ClientContext context;
   SetDeadline(&context);
   v1::GetMapRequest request;
@@ -76,7 +141,8 @@ absl::StatusOr<MapClient::MapCounts> MapClient::EnsureMap(const std::string& map
   v1::GetMapResponse response;
   const grpc::Status s = stub_->GetMap(&context, request, &response);
   if (!s.ok()) return FromGrpc(s, absl::StrCat("GetMap(maps/", map_id, ")"));
-  return MapCounts{response.map().keyframe_count(), response.map().map_point_count()};
+  return MapCounts{response.map().keyframe_count(), response.map().map_point_count(),
+                   response.map().visual_keyframe_count()};
 }
 
 absl::StatusOr<MapClient::LoadedGrid> MapClient::LoadGrid(const std::string& map_id) {
@@ -151,7 +217,7 @@ absl::Status MapClient::PutVisualMap(
     size_t bytes = 0, end = begin;
     for (; end < kfs.size() && end - begin < batch_size; ++end) {
       v1::Keyframe kf;
-      VisualKeyframeToProto(kfs[end], visual_map.camera_id, &kf);
+      VisualKeyframeToProto(kfs[end], visual_map.camera_id, visual_map.intrinsics, &kf);
       const size_t size = kf.ByteSizeLong();
       if (end > begin && bytes + size > kMaxKeyframeBatchBytes) break;
       bytes += size;
@@ -229,7 +295,7 @@ absl::StatusOr<MapClient::LoadedVisualMap> MapClient::LoadVisualMap(const std::s
   do {
     v1::ListKeyframesRequest request;
     request.set_parent(parent);
-    request.set_page_size(50);
+    request.set_page_size(100);  // the most; map-service also cuts pages by size
     request.set_page_token(token);
     v1::ListKeyframesResponse response;
     grpc::ClientContext context;
@@ -239,6 +305,7 @@ absl::StatusOr<MapClient::LoadedVisualMap> MapClient::LoadVisualMap(const std::s
     for (const v1::Keyframe& k : response.keyframes()) {
       ++out.listed_keyframes;
       if (k.features().empty()) continue;  // a laser keyframe (or one without features)
+      CollectCamera(k, &out.cameras);
       const std::string where = absl::StrCat(parent, "/keyframes/", k.keyframe_id());
       absl::StatusOr<Eigen::Isometry3d> T_map_camera = Pose3FromProto(k.pose(), "pose");
       if (!T_map_camera.ok()) {

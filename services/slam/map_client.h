@@ -20,6 +20,7 @@
 #include "libs/datasets/occupancy_map_io.h"
 #include "libs/vslam/map_io.h"
 #include "services/slam/slam_session.h"
+#include "services/slam/visual_map_check.h"
 #include "signmap/v1/map_service.grpc.pb.h"
 
 namespace signmap::slam_service {
@@ -32,10 +33,13 @@ class MapClient {
   struct MapCounts {
     int64_t keyframes = 0;
     int64_t map_points = 0;
+    int64_t visual_keyframes = 0;  // keyframes with features (Map.visual_keyframe_count)
   };
   // Creates map `map_id` when missing; returns its keyframe and map-point
   // counts (new ids continue after them).
   absl::StatusOr<MapCounts> EnsureMap(const std::string& map_id);
+  // The counts of existing map `map_id` (GetMap); NOT_FOUND when missing.
+  absl::StatusOr<MapCounts> GetCounts(const std::string& map_id);
 
   struct LoadedGrid {
     datasets::OccupancyGrid grid;
@@ -55,7 +59,7 @@ class MapClient {
                             const std::vector<TrajectoryEntry>& keyframes);
 
   // Visual keyframes (pose T_map_camera, BoW vector, features: keypoints,
-  // descriptors, point ids) with BatchCreateKeyframes and map points with
+  // descriptors, point ids, the camera id and intrinsics) with BatchCreateKeyframes and map points with
   // BatchCreateMapPoints, in batches of at most `batch_size` (keyframe
   // batches also below kMaxKeyframeBatchBytes), request ids
   // "<prefix>-vkf-<first>-<last>" and
@@ -76,8 +80,11 @@ class MapClient {
   // keyframe with features (ListKeyframes; laser keyframes have none and are
   // skipped) and every point with a 32-byte descriptor (ListMapPoints), as
   // vslam::MapData in `map` (T_cw = T_map_camera⁻¹, stamps in seconds since
-  // the epoch, ids as stored). A feature's link to a point that is not
-  // loaded becomes "none" (counted in dropped_links). Errors keep
+  // the epoch, ids as stored), and the cameras the visual keyframes were
+  // taken with (one entry per distinct camera id + intrinsics, in keyframe
+  // order; see visual_map_check.h). ListKeyframes is paged until the token
+  // is empty (pages are cut by size as well as count). A feature's link to
+  // a point that is not loaded becomes "none" (counted in dropped_links). Errors keep
   // map-service's code (NOT_FOUND for an unknown map); a stored keyframe
   // whose features are inconsistent is FAILED_PRECONDITION naming it.
   struct LoadedVisualMap {
@@ -85,6 +92,7 @@ class MapClient {
     int64_t listed_keyframes = 0;  // all keyframes, laser ones included
     int64_t listed_points = 0;
     int64_t dropped_links = 0;
+    std::vector<StoredCamera> cameras;
   };
   absl::StatusOr<LoadedVisualMap> LoadVisualMap(const std::string& map_id);
 

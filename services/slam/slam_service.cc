@@ -9,6 +9,7 @@
 #include "absl/time/clock.h"
 #include "services/slam/camera_image.h"
 #include "services/slam/conversions.h"
+#include "services/slam/visual_map_check.h"
 
 namespace signmap::slam_service {
 namespace {
@@ -95,6 +96,17 @@ absl::StatusOr<SessionConfig> ConfigFromRequest(const v1::CreateSessionRequest& 
     absl::StatusOr<CameraGeometry> camera = CameraFromProto(s.camera(), "session.camera");
     if (!camera.ok()) return camera.status();
     c.camera = *camera;
+    const std::string& id = s.camera().camera_id();
+    if (id.size() > 128) {
+      return absl::InvalidArgumentError("session.camera.camera_id: longer than 128 characters");
+    }
+    for (char ch : id) {
+      if (ch < 0x21 || ch > 0x7e) {
+        return absl::InvalidArgumentError(
+            "session.camera.camera_id: printable ASCII only, no spaces");
+      }
+    }
+    c.camera_id = id;
   }
   c.create_time_ns = absl::ToUnixNanos(absl::Now());
   return c;
@@ -175,7 +187,7 @@ grpc::Status SlamServiceImpl::CreateSession(grpc::ServerContext*,
                           absl::StrCat("session_id: sessions/", config->session_id, " exists"));
     }
     bool robot_busy = robot_sessions_.count(config->robot_id) > 0;
-    for (const auto& [id, robot] : pending_) robot_busy |= robot == config->robot_id;
+    for (const auto& [id, p] : pending_) robot_busy |= p.robot_id == config->robot_id;
     if (robot_busy) {
       return grpc::Status(grpc::StatusCode::ALREADY_EXISTS,
                           absl::StrCat("session.robot_id: robot \"", config->robot_id,
@@ -186,12 +198,15 @@ grpc::Status SlamServiceImpl::CreateSession(grpc::ServerContext*,
           grpc::StatusCode::RESOURCE_EXHAUSTED,
           absl::StrCat("the server holds its maximum of ", options_.max_sessions, " sessions"));
     }
-    pending_[config->session_id] = config->robot_id;
+    if (absl::Status s = CheckNoOverlappingMapping(*config); !s.ok()) return ToGrpc(s);
+    pending_[config->session_id] = {config->robot_id, config->map_id, config->mode,
+                                    config->camera.has_value()};
   }
   // map-service calls outside the registry lock.
   absl::StatusOr<std::unique_ptr<SlamSession>> session;
   if (config->mode == SessionMode::kMapping) {
     absl::StatusOr<MapClient::MapCounts> counts = map_client_->EnsureMap(config->map_id);
+    if (counts.ok() && counts->visual_keyframes > 0) counts = VisualMapExists(*config, *counts);
     // Keyframe and map point ids continue after the map's existing ones.
     session = counts.ok() ? SlamSession::CreateMapping(*config, options_.session,
                                                        counts->keyframes + 1,
@@ -203,6 +218,15 @@ grpc::Status SlamServiceImpl::CreateSession(grpc::ServerContext*,
     // empty one with FAILED_PRECONDITION naming session.camera).
     absl::StatusOr<MapClient::LoadedVisualMap> visual = MapClient::LoadedVisualMap{};
     if (grid.ok() && config->camera) visual = map_client_->LoadVisualMap(config->map_id);
+    if (grid.ok() && config->camera && visual.ok()) {
+      // The stored keypoints are pixels of the mapping camera.
+      if (absl::Status st = CheckCameraMatchesStoredMap(config->camera->intrinsics,
+                                                        config->camera_id, config->map_id,
+                                                        visual->cameras);
+          !st.ok()) {
+        visual = st;
+      }
+    }
     if (!grid.ok()) {
       session = grid.status();
     } else if (!visual.ok()) {
@@ -276,8 +300,22 @@ absl::Status SlamServiceImpl::Persist(SlamSession* session, bool include_visual)
   absl::MutexLock lock(&persist_mu_);
   const SessionConfig& c = session->config();
   if (include_visual && session->has_camera()) {
+    // Another session (e.g. on another slam-service replica) may have stored
+    // a visual map on this map since this one was created: two visual maps
+    // anchored in different frames must not mix.
+    absl::StatusOr<MapClient::MapCounts> counts = map_client_->GetCounts(c.map_id);
+    if (!counts.ok()) return counts.status();
+    const int64_t own = session->State().stored_visual_keyframe_count;
+    if (counts->visual_keyframes > own) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "session.map: maps/", c.map_id, " now holds ", counts->visual_keyframes - own,
+          " visual keyframes stored by another MAPPING session since this one started; this "
+          "session's visual map is in a frame of its own and is not added (set discard_results, "
+          "or DeleteMap that map and retry)"));
+    }
     VisualMapExport visual = session->PendingVisualMap();
-    visual.camera_id = c.robot_id + "/camera";
+    visual.camera_id = c.camera_id.empty() ? c.robot_id + "/camera" : c.camera_id;
+    visual.intrinsics = c.camera->intrinsics;
     if (absl::Status s = map_client_->PutVisualMap(
             c.map_id, "slam-" + c.session_id, visual,
             static_cast<size_t>(options_.visual_batch_size),

@@ -78,6 +78,17 @@ class SlamServiceImpl final : public v1::SlamService::Service {
   // Stores the pending results of a MAPPING session (serialised per session
   // by persist_mu_); with `include_visual` also the visual map.
   absl::Status Persist(SlamSession* session, bool include_visual);
+  // FAILED_PRECONDITION "session.map: …" when `config` is MAPPING and
+  // another live or pending MAPPING session maps the same map while either
+  // of them has a camera (their visual map and grid would be anchored in
+  // different frames). Laser-only MAPPING sessions may share a map (each
+  // stores grid versions).
+  absl::Status CheckNoOverlappingMapping(const SessionConfig& config) const
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // The refusal of a MAPPING session on a map that already holds a visual
+  // map (counts.visual_keyframes > 0): FAILED_PRECONDITION "session.map: …".
+  absl::Status VisualMapExists(const SessionConfig& config,
+                               const MapClient::MapCounts& counts) const;
 
   MapClient* const map_client_;
   runtime::JsonLogger* const logger_;
@@ -87,7 +98,13 @@ class SlamServiceImpl final : public v1::SlamService::Service {
   std::map<std::string, std::shared_ptr<SlamSession>> sessions_ ABSL_GUARDED_BY(mu_);
   std::map<std::string, std::string> robot_sessions_ ABSL_GUARDED_BY(mu_);  // robot → session id
   // Ids being created (the map-service calls run outside mu_).
-  std::map<std::string, std::string> pending_ ABSL_GUARDED_BY(mu_);  // session id → robot
+  struct PendingSession {
+    std::string robot_id;
+    std::string map_id;
+    SessionMode mode = SessionMode::kMapping;
+    bool camera = false;
+  };
+  std::map<std::string, PendingSession> pending_ ABSL_GUARDED_BY(mu_);  // by session id
   absl::Mutex persist_mu_;
 };
 

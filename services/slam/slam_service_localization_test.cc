@@ -9,6 +9,9 @@
 //      other odometry and image noise) that starts 3 m into the corridor
 //      with its odometry in a frame of its own; its camera poses are scored
 //      against the simulator's truth, and the stored map must be unchanged.
+// Between the two, on the stored map: a LOCALIZATION camera with another
+// focal length and a second MAPPING session are refused (the stored map
+// stays byte-identical; see slam_service_visual_map_test for all cases).
 // Plus the refusals: a map without visual keyframes, bad keyframe features
 // at map-service.
 #include <algorithm>
@@ -39,6 +42,10 @@ class SlamServiceLocalizationTest : public SlamServiceTest {
       absl::StatusOr<std::shared_ptr<const bow::Vocabulary>> v = vslam::LoadVocabularyFile(*path);
       if (v.ok()) vocabulary_ = *v;
     }
+    // Keyframe pages cut by size after ~4 keyframes of ~1,000 features, so
+    // the LOCALIZATION session's load (page size 100) must follow the page
+    // tokens through about a dozen size-cut pages.
+    map_service_options_.max_keyframe_page_bytes = 256 << 10;
   }
 
   grpc::Status CreateCameraSession(const std::string& id, v1::SessionMode mode,
@@ -179,6 +186,13 @@ TEST_F(SlamServiceLocalizationTest, LocalizationTracksTheStoredVisualMapWithoutC
     }
     ++visual;
     EXPECT_EQ(k.camera_id(), "robot-mapper/camera");
+    // The mapping camera's intrinsics are stored with every visual keyframe.
+    EXPECT_EQ(k.camera().width_px(), static_cast<uint32_t>(drive->intrinsics().width_px));
+    EXPECT_EQ(k.camera().height_px(), static_cast<uint32_t>(drive->intrinsics().height_px));
+    EXPECT_EQ(k.camera().fx_px(), drive->intrinsics().fx);
+    EXPECT_EQ(k.camera().fy_px(), drive->intrinsics().fy);
+    EXPECT_EQ(k.camera().cx_px(), drive->intrinsics().cx);
+    EXPECT_EQ(k.camera().cy_px(), drive->intrinsics().cy);
     for (const v1::KeyframeFeature& f : k.features()) {
       ++features;
       ASSERT_EQ(f.feature_descriptor().size(), 32u);
@@ -202,6 +216,42 @@ TEST_F(SlamServiceLocalizationTest, LocalizationTracksTheStoredVisualMapWithoutC
   EXPECT_EQ(laser_keyframes, m.keyframe_count());
   EXPECT_EQ(dangling, 0);
   EXPECT_GT(links, 10 * visual);
+
+  EXPECT_EQ(map_before.visual_keyframe_count(), visual);
+  {
+    // With page size 100, map-service cuts the pages by size (256 KiB here).
+    v1::ListKeyframesRequest request;
+    request.set_parent("maps/hotel5");
+    request.set_page_size(100);
+    v1::ListKeyframesResponse response;
+    grpc::ClientContext context;
+    context.set_deadline(Deadline());
+    ASSERT_TRUE(map_stub_->ListKeyframes(&context, request, &response).ok());
+    EXPECT_LT(response.keyframes_size(), visual);
+    EXPECT_FALSE(response.next_page_token().empty());
+    EXPECT_LE(response.ByteSizeLong(), map_service_options_.max_keyframe_page_bytes);
+    std::printf("ListKeyframes page_size 100: first page %d keyframes, %zu bytes\n",
+                response.keyframes_size(), response.ByteSizeLong());
+  }
+
+  // Refused on this map (checked unchanged at the end): a LOCALIZATION
+  // camera with another focal length, and a second MAPPING session.
+  {
+    v1::CameraDescription other = camera;
+    other.set_fx_px(1.05 * camera.fx_px());
+    v1::CreateSessionResponse refused;
+    grpc::Status s =
+        CreateCameraSession("wrong-camera", v1::SESSION_MODE_LOCALIZATION, &other, &refused);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << s.error_message();
+    EXPECT_THAT(s.error_message(), ::testing::StartsWith("session.camera: does not match"));
+    EXPECT_THAT(s.error_message(), ::testing::HasSubstr("fx_px"));
+    std::printf("refused LOCALIZATION: %s\n", s.error_message().c_str());
+    s = CreateCameraSession("mapper2", v1::SESSION_MODE_MAPPING, &camera, &refused);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << s.error_message();
+    EXPECT_THAT(s.error_message(),
+                ::testing::StartsWith("session.map: maps/hotel5 already holds a visual map"));
+    std::printf("refused MAPPING: %s\n", s.error_message().c_str());
+  }
 
   // 2. Localization on the stored map, a second drive in its own odom frame.
   v1::CreateSessionResponse created;
@@ -294,6 +344,8 @@ TEST_F(SlamServiceLocalizationTest, LocalizationTracksTheStoredVisualMapWithoutC
   const v1::Map map_after = GetMap();
   EXPECT_EQ(map_after.keyframe_count(), map_before.keyframe_count());
   EXPECT_EQ(map_after.map_point_count(), map_before.map_point_count());
+  EXPECT_EQ(map_after.visual_keyframe_count(), map_before.visual_keyframe_count());
+  EXPECT_EQ(map_after.occupancy_grid_version(), map_before.occupancy_grid_version());
   ASSERT_EQ(keyframes_after.size(), keyframes_before.size());
   ASSERT_EQ(points_after.size(), points_before.size());
   EXPECT_TRUE(Fingerprint(keyframes_after, points_after) ==

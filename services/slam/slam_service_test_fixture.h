@@ -39,7 +39,7 @@ class SlamServiceTest : public ::testing::Test {
     dir_ = runtime::test_support::MakeTempDir();
     store_ = semantic_map::SqliteMapStore::Open({dir_ + "/map.db"}).value();
     map_ = semantic_map::SemanticMap::Create(store_.get(), {}).value();
-    map_service_ = std::make_unique<map_service::MapServiceImpl>(map_.get());
+    map_service_ = std::make_unique<map_service::MapServiceImpl>(map_.get(), map_service_options_);
     runtime::ServerOptions options;
     options.listen_address = "127.0.0.1:0";
     map_host_ = std::make_unique<runtime::ServiceHost>(options, &log_);
@@ -223,6 +223,9 @@ class SlamServiceTest : public ::testing::Test {
   // Set before SetUp (e.g. in a derived fixture's constructor) to give the
   // service a BoW vocabulary.
   std::shared_ptr<const bow::Vocabulary> vocabulary_;
+  // Likewise for map-service's own options (e.g. a smaller keyframe page
+  // budget, so that loading a visual map pages through size-cut pages).
+  map_service::MapServiceOptions map_service_options_;
   runtime::JsonLogger log_;
   std::string dir_;
   std::unique_ptr<semantic_map::MapStore> store_;

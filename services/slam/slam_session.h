@@ -83,6 +83,9 @@ struct SessionConfig {
   Pose2D initial_T_map_base;  // LOCALIZATION start
   int64_t create_time_ns = 0;
   std::optional<CameraGeometry> camera;  // none = laser only
+  // CameraDescription.camera_id; empty = not given ("<robot_id>/camera" is
+  // stored, and LOCALIZATION compares only the intrinsics).
+  std::string camera_id;
 };
 
 struct SessionOptions {
