@@ -119,6 +119,16 @@ absl::Status DbSecondLookOptions::Validate() const {
   for (const double c : plate_adaptive_c) {
     if (!std::isfinite(c)) return bad("plate_adaptive_c", "must be finite");
   }
+  if (!(ink_fallback_max_plate_height_px >= 0.0f) ||
+      !std::isfinite(ink_fallback_max_plate_height_px)) {
+    return bad("ink_fallback_max_plate_height_px", "must be >= 0");
+  }
+  if (light_plate_cues) {
+    if (absl::Status s = light_plate.Validate(); !s.ok()) return bad("light_plate:", s.message());
+  }
+  if (ink_fallback_max_plate_height_px > 0.0f) {
+    if (absl::Status s = plate_ink.Validate(); !s.ok()) return bad("plate_ink:", s.message());
+  }
   if (plate_cues) {
     if (absl::Status s = doorplate.Validate(); !s.ok()) {
       return bad("doorplate:", s.message());
@@ -392,7 +402,7 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
         repeated |= (other & box).area() > 0.8f * std::min(other.area(), box.area());
       }
       if (repeated) continue;
-      cues.push_back({box, false, look.plate_min_text_width_fraction});
+      cues.push_back({box, false, look.plate_min_text_width_fraction, true, p.quad_px});
       plate_cues_end = cues.size();
     }
   }
@@ -425,7 +435,12 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
     }
   }
   const std::vector<cv::Rect> windows = SecondLookWindows(cues, *found, frame.size(), look);
-  if (windows.empty()) return absl::OkStatus();
+  if (windows.empty()) {
+    if (found->empty() && look.ink_fallback_max_plate_height_px > 0.0f) {
+      RETURN_IF_ERROR(PlateInkFallback(frame, cues, windows, found));
+    }
+    return absl::OkStatus();
+  }
   std::vector<TextRegion> added;
   std::vector<bool> replaced(found->size(), false);
   for (const cv::Rect& window : windows) {
@@ -460,8 +475,58 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
     if (!replaced[i]) merged.push_back((*found)[i]);
   }
   merged.insert(merged.end(), added.begin(), added.end());
+  if (merged.empty() && look.ink_fallback_max_plate_height_px > 0.0f) {
+    RETURN_IF_ERROR(PlateInkFallback(frame, cues, windows, &merged));
+  }
   SortReadingOrder(&merged);
   *found = std::move(merged);
+  return absl::OkStatus();
+}
+
+absl::Status DbDetector::PlateInkFallback(const cv::Mat& frame,
+                                          const std::vector<SecondLookCue>& cues,
+                                          const std::vector<cv::Rect>& windows,
+                                          std::vector<TextRegion>* found) const {
+  const DbSecondLookOptions& look = options_.second_look;
+  // Candidate plates in order: doorplate cues DB looked at in a window,
+  // then light plates (FindLightPlates) that are no doorplate cue.
+  std::vector<std::array<cv::Point2f, 4>> plates;
+  std::vector<cv::Rect2f> doorplate_boxes;
+  for (const SecondLookCue& c : cues) {
+    if (!c.is_plate) continue;
+    doorplate_boxes.push_back(c.box_px);
+    const cv::Point2f centre(c.box_px.x + c.box_px.width / 2, c.box_px.y + c.box_px.height / 2);
+    const bool looked = std::any_of(windows.begin(), windows.end(), [&](const cv::Rect& w) {
+      return cv::Rect2f(w).contains(centre);
+    });
+    if (looked) plates.push_back(c.plate_quad);
+  }
+  // A frame with a side under 16 px (FindLightPlates' minimum) has no light plates.
+  if (look.light_plate_cues && std::min(frame.rows, frame.cols) >= 16) {
+    ASSIGN_OR_RETURN(std::vector<TextRegion> lights, FindLightPlates(frame, look.light_plate));
+    std::stable_sort(lights.begin(), lights.end(),
+                     [](const TextRegion& a, const TextRegion& b) { return a.score > b.score; });
+    for (const TextRegion& p : lights) {
+      const cv::Rect2f box = BoundingBox(p);
+      const bool repeated =
+          std::any_of(doorplate_boxes.begin(), doorplate_boxes.end(), [&](const cv::Rect2f& o) {
+            return (o & box).area() > 0.5f * std::min(o.area(), box.area());
+          });
+      if (!repeated) plates.push_back(p.quad_px);
+    }
+  }
+  cv::Mat grey;
+  for (const std::array<cv::Point2f, 4>& plate : plates) {
+    const float height = cv::boundingRect(std::vector<cv::Point2f>(plate.begin(), plate.end()))
+                             .height;
+    if (height > look.ink_fallback_max_plate_height_px) continue;
+    if (grey.empty()) cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+    ASSIGN_OR_RETURN(const std::vector<TextRegion> lines,
+                     PlateInkLines(grey, plate, look.plate_ink));
+    if (lines.empty()) continue;
+    found->insert(found->end(), lines.begin(), lines.end());
+    break;  // one plate at most: the fallback is a last resort
+  }
   return absl::OkStatus();
 }
 

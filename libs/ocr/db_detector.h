@@ -17,6 +17,7 @@
 // (cv::setNumThreads) in main.cc, not this library.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <opencv2/core/mat.hpp>
 #include <opencv2/dnn.hpp>
@@ -97,6 +98,20 @@ struct DbSecondLookOptions {
   // blurred number short: "51" of "515"); the second-look boxes then
   // replace the first-pass boxes inside the plate. 0 disables.
   float plate_min_text_width_fraction = 0.65f;  // [0, 1]
+  // The ink fallback, a last resort for a frame with no box at all after the
+  // second look (DB sees no text on a far, blurred plate even upscaled):
+  // the ink lines (PlateInkLines) of one plate become its boxes, from the
+  // image alone (score = their ink fraction). Candidate plates, in order: the
+  // doorplate cues the second look had a window on, then — when
+  // light_plate_cues — light rectangles holding an ink line
+  // (FindLightPlates), which survive the horizontal motion blur that erases
+  // a far plate's side borders. Only plates at most
+  // ink_fallback_max_plate_height_px high in the frame (near plates are DB's
+  // own work); 0 disables the fallback.
+  float ink_fallback_max_plate_height_px = 80.0f;  // >= 0
+  bool light_plate_cues = true;
+  LightPlateOptions light_plate;
+  PlateInkOptions plate_ink;
   bool weak_cues = true;  // weak first-pass evidence
   float weak_binary_threshold = 0.1f;  // (0, 1), below the first pass's
   float weak_min_score = 0.3f;         // [0, 1]
@@ -152,6 +167,10 @@ struct SecondLookCue {
   // The cue is a plate: it is covered only when the found text inside it
   // spans at least min_text_width_fraction of its width (0: any text).
   float min_text_width_fraction = 0.0f;
+  // The cue is a doorplate-filter plate with these corners (TL, TR, BR, BL
+  // frame px): the ink fallback may read it.
+  bool is_plate = false;
+  std::array<cv::Point2f, 4> plate_quad{};
 };
 
 // The second-look windows of a frame (see DbSecondLookOptions), in frame
@@ -207,6 +226,14 @@ class DbDetector final : public TextDetector {
   // Appends its regions to `found`.
   absl::Status SecondLook(const cv::Mat& frame, const cv::Mat& prob, cv::Point2f scale,
                           std::vector<TextRegion>* found) const;
+
+  // The ink fallback (DbSecondLookOptions::ink_fallback_max_plate_height_px)
+  // on a frame without any box: appends to `found` the ink lines of the
+  // first candidate plate (doorplate cues that got one of `windows`, then
+  // light plates) that holds any.
+  absl::Status PlateInkFallback(const cv::Mat& frame, const std::vector<SecondLookCue>& cues,
+                                const std::vector<cv::Rect>& windows,
+                                std::vector<TextRegion>* found) const;
 
   const DbDetectorOptions options_;
   const cv::Size input_size_;

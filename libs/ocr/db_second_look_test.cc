@@ -1,9 +1,12 @@
 // The DB detector's second look on simulator door-area frames with ground
 // truth (libs/eval/door_frames.h), at the service's 480x352 input: far,
-// blurred hotel5 plates the first pass misses or cuts short are read, and
-// a frame without a plate gains no box. Needs the converted models
+// blurred hotel5 plates the first pass misses or cuts short are read (also
+// those whose side borders motion blur erased and those DB sees no text on:
+// light-plate cues and the ink fallback), and frames without their plate
+// gain no box. Needs the converted models
 // (scripts/setup.sh), like ocr_dnn_test.
 #include <algorithm>
+#include <map>
 #include <memory>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -41,14 +44,24 @@ class DbSecondLookFramesTest : public ::testing::Test {
     static const DbDetector* now = MakeDetector(false).release();
     return former_cues ? former : now;
   }
+  // The service's detector without the blur-tolerant plate cues: no light
+  // plates, no ink fallback (the detector before that change).
+  static const DbDetector* WithoutBlurCues() {
+    static const DbDetector* d = MakeDetector(false, /*blur_cues=*/false).release();
+    return d;
+  }
 
-  static std::unique_ptr<DbDetector> MakeDetector(bool former_cues) {
+  static std::unique_ptr<DbDetector> MakeDetector(bool former_cues, bool blur_cues = true) {
     DbDetectorOptions o;
     o.input_width_px = 480;
     o.input_height_px = 352;
     if (former_cues) {
       o.second_look.plate_adaptive_c = {2.0};
       o.second_look.plate_min_text_width_fraction = 0.0f;
+    }
+    if (former_cues || !blur_cues) {
+      o.second_look.light_plate_cues = false;
+      o.second_look.ink_fallback_max_plate_height_px = 0.0f;
     }
     absl::StatusOr<std::unique_ptr<DbDetector>> d = DbDetector::Create(
         JoinModelPath(ResolveModelDir(), kPpocrDetModelFile), o);
@@ -58,16 +71,24 @@ class DbSecondLookFramesTest : public ::testing::Test {
 
   // Frame `index` of the evaluation's door-area frames for `seed`
   // (`signmap eval ocr --seed S`; a truncated set keeps frame indices).
+  // One generator per seed, kept for the test binary (Create builds the
+  // worlds' renderers, the dominant cost).
   static eval::DoorFrame Frame(uint64_t seed, int index) {
-    eval::DoorFrameOptions o;
-    o.seed = seed;
-    o.max_frames = index + 1;
-    absl::StatusOr<std::unique_ptr<eval::DoorFrameGenerator>> gen =
-        eval::DoorFrameGenerator::Create(o);
-    EXPECT_TRUE(gen.ok()) << gen.status();
-    absl::StatusOr<eval::DoorFrame> f = (*gen)->Render(index);
+    static auto* generators = new std::map<uint64_t, std::unique_ptr<eval::DoorFrameGenerator>>();
+    std::unique_ptr<eval::DoorFrameGenerator>& gen = (*generators)[seed];
+    if (gen == nullptr) {
+      eval::DoorFrameOptions o;
+      o.seed = seed;
+      o.max_frames = 348;  // the evaluation's set (frame indices are kept)
+      absl::StatusOr<std::unique_ptr<eval::DoorFrameGenerator>> created =
+          eval::DoorFrameGenerator::Create(o);
+      EXPECT_TRUE(created.ok()) << created.status();
+      if (!created.ok()) return {};
+      gen = std::move(*created);
+    }
+    absl::StatusOr<eval::DoorFrame> f = gen->Render(index);
     EXPECT_TRUE(f.ok()) << f.status();
-    return *f;
+    return f.ok() ? *f : eval::DoorFrame{};
   }
 
   // The best-overlapping detection of the target's number line, or -1.
@@ -151,29 +172,90 @@ TEST_F(DbSecondLookFramesTest, RereadsANumberCutShortInsideItsPlate) {
   EXPECT_EQ(after->size(), before->size());
 }
 
-// The same frame with its plate painted over in the wall's colour: no cue
-// fires on the wall, and no box appears where the plate was.
-TEST_F(DbSecondLookFramesTest, AFrameWithoutItsPlateGainsNoBox) {
-  eval::DoorFrame f = Frame(2, 34);
-  const cv::Rect plate =
-      cv::boundingRect(std::vector<cv::Point2f>(f.Target().plate_quad.begin(),
-                                                f.Target().plate_quad.end()));
+// Paints the target plate of `f` over in the wall's colour (the mean of a
+// strip left of it) and returns the painted area [px].
+cv::Rect PaintOverPlate(eval::DoorFrame* f) {
+  const cv::Rect plate = cv::boundingRect(
+      std::vector<cv::Point2f>(f->Target().plate_quad.begin(), f->Target().plate_quad.end()));
   const cv::Rect grown = cv::Rect(plate.x - 6, plate.y - 6, plate.width + 12, plate.height + 12) &
-                         cv::Rect(0, 0, f.bgr.cols, f.bgr.rows);
-  // Wall colour: the median of a strip left of the plate.
+                         cv::Rect(0, 0, f->bgr.cols, f->bgr.rows);
   const cv::Rect strip = cv::Rect(grown.x - 20, grown.y, 14, grown.height) &
-                         cv::Rect(0, 0, f.bgr.cols, f.bgr.rows);
-  ASSERT_FALSE(strip.empty());
-  const cv::Scalar wall = cv::mean(f.bgr(strip));
-  f.bgr(grown).setTo(wall);
-  cv::GaussianBlur(f.bgr(grown), f.bgr(grown), cv::Size(5, 5), 0);
+                         cv::Rect(0, 0, f->bgr.cols, f->bgr.rows);
+  EXPECT_FALSE(strip.empty());
+  if (strip.empty()) return grown;
+  const cv::Scalar wall = cv::mean(f->bgr(strip));
+  f->bgr(grown).setTo(wall);
+  cv::GaussianBlur(f->bgr(grown), f->bgr(grown), cv::Size(5, 5), 0);
+  return grown;
+}
+
+// Frames with their plate painted over in the wall's colour: no cue fires
+// on the wall, and no box appears where the plate was. Seed 2 frame 34 (a
+// plate the doorplate filter finds), seed 1 frames 326 (a light-plate cue)
+// and 96 (the ink fallback).
+TEST_F(DbSecondLookFramesTest, AFrameWithoutItsPlateGainsNoBox) {
   const DbDetector* now = Detector(/*former_cues=*/false);
   ASSERT_TRUE(now);
+  for (const auto& [seed, index] : {std::pair(2, 34), std::pair(1, 326), std::pair(1, 96)}) {
+    eval::DoorFrame f = Frame(seed, index);
+    const cv::Rect grown = PaintOverPlate(&f);
+    absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
+    ASSERT_TRUE(after.ok());
+    for (const TextRegion& r : *after) {
+      const cv::Rect2f b =
+          cv::boundingRect(std::vector<cv::Point2f>(r.quad_px.begin(), r.quad_px.end()));
+      EXPECT_LE((b & cv::Rect2f(grown)).area(), 0.2f * b.area())
+          << "seed " << seed << " frame " << index << ": a box on the blank wall: " << b;
+    }
+  }
+}
+
+// Seed 1, frame 326: hotel5 plate 519, hard, 1.53 m away, under horizontal
+// motion blur that erases the plate's side borders. The doorplate filter
+// finds no quadrilateral and DB sees no text, even in an upscaled window on
+// the plate; the plate is still a light rectangle on the wall holding one
+// ink line (FindLightPlates), and the ink fallback's box reads "519".
+TEST_F(DbSecondLookFramesTest, ReadsAPlateWhoseSideBordersBlurErased) {
+  const eval::DoorFrame f = Frame(1, 326);
+  ASSERT_EQ(f.Target().lines.at(0), "519");
+  const DbDetector* before_d = WithoutBlurCues();
+  const DbDetector* now = Detector(/*former_cues=*/false);
+  ASSERT_TRUE(before_d && now);
+  absl::StatusOr<std::vector<TextRegion>> before = before_d->Detect(f.bgr);
   absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
-  ASSERT_TRUE(after.ok());
-  for (const TextRegion& r : *after) {
-    const cv::Rect2f b = cv::boundingRect(std::vector<cv::Point2f>(r.quad_px.begin(), r.quad_px.end()));
-    EXPECT_LE((b & cv::Rect2f(grown)).area(), 0.2f * b.area()) << "a box on the blank wall: " << b;
+  ASSERT_TRUE(before.ok() && after.ok());
+  double iou = 0;
+  EXPECT_LT(BestOnLine(*before, f, &iou), 0) << "found without the blur cues: the test is stale";
+  const int k = BestOnLine(*after, f, &iou);
+  ASSERT_GE(k, 0) << "no box on the plate's number";
+  EXPECT_GE(iou, 0.3);
+  EXPECT_EQ(ReadDigits(f, (*after)[k]), "519");
+  EXPECT_LE(after->size(), before->size() + 1);
+}
+
+// Seed 1, frames 96 and 128: hotel5 plates 520 and 507, hard, ~1.5 m away,
+// blurred. The doorplate filter finds the plate, but DB finds no text on it,
+// neither in the first pass nor in the second look; the ink fallback's line
+// inside the plate is on the number, and reads "520" on frame 96 (on frame
+// 128 PP-OCR reads "567" even from the true line crop: a recognition case).
+TEST_F(DbSecondLookFramesTest, InkFallbackReadsFarPlatesDbSeesNoTextOn) {
+  const DbDetector* before_d = WithoutBlurCues();
+  const DbDetector* now = Detector(/*former_cues=*/false);
+  ASSERT_TRUE(before_d && now);
+  for (const auto& [index, number] : {std::pair(96, "520"), std::pair(128, "507")}) {
+    const eval::DoorFrame f = Frame(1, index);
+    ASSERT_EQ(f.Target().lines.at(0), number);
+    absl::StatusOr<std::vector<TextRegion>> before = before_d->Detect(f.bgr);
+    absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
+    ASSERT_TRUE(before.ok() && after.ok());
+    double iou = 0;
+    EXPECT_LT(BestOnLine(*before, f, &iou), 0)
+        << "frame " << index << " found without the fallback: the test is stale";
+    const int k = BestOnLine(*after, f, &iou);
+    ASSERT_GE(k, 0) << "frame " << index << ": no box on the plate's number";
+    EXPECT_GE(iou, 0.3) << "frame " << index;
+    if (index == 96) EXPECT_EQ(ReadDigits(f, (*after)[k]), number) << "frame " << index;
+    EXPECT_LE(after->size(), before->size() + 1) << "frame " << index;
   }
 }
 

@@ -12,10 +12,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
 #include "libs/ocr/detector_registry.h"
+#include "libs/ocr/detector_util.h"
+#include "libs/ocr/doorplate_detector.h"
 #include "libs/ocr/ocr_test_util.h"
 
 namespace signmap::ocr {
@@ -217,6 +220,91 @@ TEST(DetectorBadInputTest, InvalidArgumentNeverACrash) {
     ASSERT_TRUE(blank.ok()) << name << ": " << blank.status();
     EXPECT_TRUE(blank->empty()) << name;
   }
+}
+
+// The ink lines inside the test plate (true corners): one quad per text
+// line ("Room 512", "Dr. Anna Weber"), each overlapping its true glyph box.
+TEST(PlateInkLinesTest, FindsEachLineOfAKnownPlate) {
+  for (double rotation : {-6.0, 0.0, 4.0}) {
+    const testing::RenderedScene scene = testing::RenderDoorplateScene(rotation, 5);
+    cv::Mat grey;
+    cv::cvtColor(scene.bgr, grey, cv::COLOR_BGR2GRAY);
+    const absl::StatusOr<std::vector<TextRegion>> lines =
+        PlateInkLines(grey, TruePlateCorners(rotation));
+    ASSERT_TRUE(lines.ok()) << lines.status();
+    ASSERT_EQ(lines->size(), scene.lines.size()) << "rotation " << rotation;
+    for (size_t k = 0; k < lines->size(); ++k) {
+      EXPECT_GE(testing::QuadIoU((*lines)[k].quad_px, scene.lines[k].quad_px), 0.5)
+          << "rotation " << rotation << " line " << k;
+    }
+  }
+}
+
+// A plain wall patch (the same quad on a frame without the plate) holds no line.
+TEST(PlateInkLinesTest, BlankQuadHasNoLine) {
+  cv::Mat grey(480, 640, CV_8UC1, cv::Scalar(150));
+  cv::randn(grey, cv::Scalar(150), cv::Scalar(4));
+  const absl::StatusOr<std::vector<TextRegion>> lines = PlateInkLines(grey, TruePlateCorners(0));
+  ASSERT_TRUE(lines.ok()) << lines.status();
+  EXPECT_TRUE(lines->empty());
+  const absl::StatusOr<std::vector<TextRegion>> plates = FindLightPlates(grey);
+  ASSERT_TRUE(plates.ok()) << plates.status();
+  EXPECT_TRUE(plates->empty());
+}
+
+// A far plate (46 x 30 px, "519") under horizontal motion blur (11 px box):
+// the blur erases its dark side borders, so the doorplate filter finds no
+// quadrilateral, but it stays a light rectangle holding one ink line.
+TEST(FindLightPlatesTest, FindsAPlateWhoseSideBordersBlurErased) {
+  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(128, 128, 132));
+  cv::Mat noise(frame.size(), CV_8UC3);
+  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(3));
+  frame += noise;
+  const cv::Rect plate(300, 220, 46, 30);
+  cv::rectangle(frame, plate, cv::Scalar(60, 60, 60), 2);
+  frame(cv::Rect(plate.x + 2, plate.y + 2, plate.width - 4, plate.height - 4))
+      .setTo(cv::Scalar(225, 235, 235));
+  cv::putText(frame, "519", cv::Point(plate.x + 8, plate.y + 22), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
+  cv::blur(frame, frame, cv::Size(11, 1));
+  const absl::StatusOr<std::vector<TextRegion>> doorplates =
+      (*DoorplateDetector::Create())->Detect(frame);
+  ASSERT_TRUE(doorplates.ok());
+  EXPECT_TRUE(doorplates->empty()) << "the doorplate filter finds it: the test is stale";
+  const absl::StatusOr<std::vector<TextRegion>> plates = FindLightPlates(frame);
+  ASSERT_TRUE(plates.ok()) << plates.status();
+  ASSERT_EQ(plates->size(), 1u);
+  EXPECT_GE(testing::QuadIoU((*plates)[0].quad_px, RectToQuad(cv::Rect2f(plate))), 0.6);
+  cv::Mat grey;
+  cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  const absl::StatusOr<std::vector<TextRegion>> lines = PlateInkLines(grey, (*plates)[0].quad_px);
+  ASSERT_TRUE(lines.ok()) << lines.status();
+  ASSERT_EQ(lines->size(), 1u);
+  const cv::Rect2f text(plate.x + 6, plate.y + 10, 36, 14);  // "519" with the blur's spread
+  EXPECT_GE(testing::QuadIoU((*lines)[0].quad_px, RectToQuad(text)), 0.4);
+}
+
+TEST(PlateInkLinesTest, BadInputIsInvalidArgument) {
+  const cv::Mat grey(64, 64, CV_8UC1, cv::Scalar(128));
+  const std::array<cv::Point2f, 4> quad = {{{4, 4}, {60, 4}, {60, 40}, {4, 40}}};
+  EXPECT_EQ(PlateInkLines(cv::Mat(), quad).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(PlateInkLines(cv::Mat(64, 64, CV_8UC3), quad).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  std::array<cv::Point2f, 4> nan_quad = quad;
+  nan_quad[2].x = std::nanf("");
+  EXPECT_EQ(PlateInkLines(grey, nan_quad).status().code(), absl::StatusCode::kInvalidArgument);
+  PlateInkOptions bad;
+  bad.row_ink_fraction = 0.0f;
+  const absl::Status s = PlateInkLines(grey, quad, bad).status();
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("row_ink_fraction"));
+  LightPlateOptions bad_light;
+  bad_light.background_block_px = 40;
+  const absl::Status sl = FindLightPlates(grey, bad_light).status();
+  EXPECT_EQ(sl.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(sl.message(), HasSubstr("background_block_px"));
+  EXPECT_EQ(FindLightPlates(cv::Mat(8, 8, CV_8UC3)).status().code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 TEST(DetectorRegistryTest, NamesAndErrors) {

@@ -176,4 +176,204 @@ absl::StatusOr<std::vector<TextRegion>> DoorplateDetector::Detect(const cv::Mat&
   return regions;
 }
 
+absl::Status PlateInkOptions::Validate() const {
+  auto bad = [](absl::string_view field, absl::string_view what) {
+    return absl::InvalidArgumentError(absl::StrCat("plate_ink.", field, " ", what));
+  };
+  if (canonical_width_px < 32 || canonical_width_px > 1024) {
+    return bad("canonical_width_px", "must be in [32, 1024]");
+  }
+  if (!(border_margin >= 0.0f && border_margin <= 0.3f)) return bad("border_margin", "must be in [0, 0.3]");
+  if (!(min_contrast > 0.0)) return bad("min_contrast", "must be > 0");
+  if (!(min_ink_delta >= 0.0) || !std::isfinite(min_ink_delta)) {
+    return bad("min_ink_delta", "must be >= 0");
+  }
+  if (!(ink_delta_ratio > 0.0 && ink_delta_ratio < 1.0)) return bad("ink_delta_ratio", "must be in (0, 1)");
+  if (!(row_ink_fraction > 0.0f && row_ink_fraction < 1.0f)) {
+    return bad("row_ink_fraction", "must be in (0, 1)");
+  }
+  if (!(min_band_height >= 0.0f && min_band_height <= max_band_height && max_band_height <= 1.0f)) {
+    return bad("min_band_height/max_band_height", "must satisfy 0 <= min <= max <= 1");
+  }
+  if (!(min_band_width >= 0.0f && min_band_width <= 1.0f)) return bad("min_band_width", "must be in [0, 1]");
+  if (!(min_column_coverage >= 0.0f && min_column_coverage <= 1.0f)) {
+    return bad("min_column_coverage", "must be in [0, 1]");
+  }
+  if (!(pad_ratio >= 0.0f && pad_ratio <= 1.0f)) return bad("pad_ratio", "must be in [0, 1]");
+  if (max_lines <= 0) return bad("max_lines", "must be > 0");
+  if (!(row_peak_fraction >= 0.0f && row_peak_fraction < 1.0f)) {
+    return bad("row_peak_fraction", "must be in [0, 1)");
+  }
+  return absl::OkStatus();
+}
+
+absl::Status LightPlateOptions::Validate() const {
+  auto bad = [](absl::string_view field, absl::string_view what) {
+    return absl::InvalidArgumentError(absl::StrCat("light_plate.", field, " ", what));
+  };
+  if (background_block_px < 3 || background_block_px % 2 == 0) {
+    return bad("background_block_px", "must be odd and >= 3");
+  }
+  if (!(min_contrast > 0.0) || !std::isfinite(min_contrast)) return bad("min_contrast", "must be > 0");
+  if (bridge_px < 1 || bridge_px > 64) return bad("bridge_px", "must be in [1, 64]");
+  if (!(min_area_px > 0.0 && max_area_px >= min_area_px)) {
+    return bad("min_area_px/max_area_px", "must satisfy 0 < min <= max");
+  }
+  if (!(min_aspect > 0.0 && max_aspect >= min_aspect)) {
+    return bad("min_aspect/max_aspect", "must satisfy 0 < min <= max");
+  }
+  if (!(min_rectangularity > 0.0 && min_rectangularity <= 1.0)) {
+    return bad("min_rectangularity", "must be in (0, 1]");
+  }
+  return ink.Validate();
+}
+
+namespace {
+
+// The grey level below which `fraction` of the pixels of `grey` lie.
+int Percentile(const cv::Mat& grey, double fraction) {
+  int hist[256] = {0};
+  for (int y = 0; y < grey.rows; ++y) {
+    const uchar* row = grey.ptr<uchar>(y);
+    for (int x = 0; x < grey.cols; ++x) ++hist[row[x]];
+  }
+  const double target = fraction * static_cast<double>(grey.total());
+  double sum = 0;
+  for (int v = 0; v < 256; ++v) {
+    sum += hist[v];
+    if (sum >= target) return v;
+  }
+  return 255;
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<TextRegion>> PlateInkLines(const cv::Mat& grey,
+                                                      const std::array<cv::Point2f, 4>& plate,
+                                                      const PlateInkOptions& o) {
+  RETURN_IF_ERROR(o.Validate());
+  if (grey.empty() || grey.type() != CV_8UC1 || grey.dims != 2) {
+    return absl::InvalidArgumentError("PlateInkLines: grey must be a non-empty CV_8UC1 image");
+  }
+  for (const cv::Point2f& p : plate) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::fabs(p.x) > 1e6f ||
+        std::fabs(p.y) > 1e6f) {
+      return absl::InvalidArgumentError("PlateInkLines: plate has a non-finite corner");
+    }
+  }
+  std::vector<TextRegion> lines;
+  const double w = 0.5 * (cv::norm(plate[1] - plate[0]) + cv::norm(plate[2] - plate[3]));
+  const double h = 0.5 * (cv::norm(plate[3] - plate[0]) + cv::norm(plate[2] - plate[1]));
+  if (w < 12.0 || h < 8.0) return lines;  // too small to hold a readable line
+  // Warp the plate to a canonical rectangle (cw x ch px).
+  const int cw = o.canonical_width_px;
+  const int ch = std::clamp(static_cast<int>(std::lround(cw * h / w)), 16, 4 * cw);
+  const cv::Point2f dst[4] = {{0, 0}, {static_cast<float>(cw), 0},
+                              {static_cast<float>(cw), static_cast<float>(ch)},
+                              {0, static_cast<float>(ch)}};
+  const cv::Mat homography = cv::getPerspectiveTransform(plate.data(), dst);
+  cv::Mat canon;
+  cv::warpPerspective(grey, canon, homography, cv::Size(cw, ch), cv::INTER_LINEAR,
+                      cv::BORDER_REPLICATE);
+  const int mx = static_cast<int>(std::lround(o.border_margin * cw));
+  const int my = static_cast<int>(std::lround(o.border_margin * ch));
+  const cv::Rect interior_rect(mx, my, cw - 2 * mx, ch - 2 * my);
+  if (interior_rect.width < 8 || interior_rect.height < 8) return lines;
+  const cv::Mat interior = canon(interior_rect);
+  const int background = Percentile(interior, 0.8);
+  const int darkest = Percentile(interior, 0.03);
+  const double contrast = background - darkest;
+  if (contrast < o.min_contrast) return lines;
+  const double delta = std::max(o.min_ink_delta, o.ink_delta_ratio * contrast);
+  const cv::Mat ink = interior < (background - delta);  // 0 / 255
+  cv::Mat row_fraction;
+  cv::reduce(ink, row_fraction, 1, cv::REDUCE_AVG, CV_32F);  // [0, 255] per row
+  const int rows = interior.rows, cols = interior.cols;
+  // Dense bands of rows (gaps of one row are bridged).
+  std::vector<std::pair<int, int>> bands;  // [first, last] rows
+  double peak = 0;
+  cv::minMaxLoc(row_fraction, nullptr, &peak);
+  const float row_threshold = std::max<float>(255.0f * o.row_ink_fraction,
+                                              o.row_peak_fraction * static_cast<float>(peak));
+  for (int y = 0; y < rows; ++y) {
+    if (row_fraction.at<float>(y) < row_threshold) continue;
+    if (!bands.empty() && y - bands.back().second <= 1) {
+      bands.back().second = y;
+    } else {
+      bands.push_back({y, y});
+    }
+  }
+  const cv::Mat inverse = homography.inv();
+  for (const auto& [r0, r1] : bands) {
+    if (static_cast<int>(lines.size()) >= o.max_lines) break;
+    const int band_h = r1 - r0 + 1;
+    if (band_h < o.min_band_height * rows || band_h > o.max_band_height * rows) continue;
+    cv::Mat columns;
+    cv::reduce(ink.rowRange(r0, r1 + 1), columns, 0, cv::REDUCE_MAX, -1);  // CV_8U
+    int c0 = -1, c1 = -1, inked = 0;
+    for (int x = 0; x < cols; ++x) {
+      if (columns.at<uchar>(x) == 0) continue;
+      if (c0 < 0) c0 = x;
+      c1 = x;
+      ++inked;
+    }
+    if (c0 < 0) continue;
+    const int band_w = c1 - c0 + 1;
+    if (band_w < o.min_band_width * cols) continue;
+    if (inked < o.min_column_coverage * band_w) continue;
+    const float pad = o.pad_ratio * band_h;
+    const float x0 = std::max(0.0f, mx + c0 - pad), x1 = std::min<float>(cw, mx + c1 + 1 + pad);
+    const float y0 = std::max(0.0f, my + r0 - pad), y1 = std::min<float>(ch, my + r1 + 1 + pad);
+    std::vector<cv::Point2f> box = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, mapped;
+    cv::perspectiveTransform(box, mapped, inverse);
+    TextRegion line;
+    for (int k = 0; k < 4; ++k) line.quad_px[k] = mapped[k];
+    line.score = static_cast<float>(cv::mean(row_fraction.rowRange(r0, r1 + 1))[0] / 255.0);
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+absl::StatusOr<std::vector<TextRegion>> FindLightPlates(const cv::Mat& image,
+                                                        const LightPlateOptions& o) {
+  RETURN_IF_ERROR(o.Validate());
+  ASSIGN_OR_RETURN(const cv::Mat grey, PrepareGrey(image, "light_plate", 16, 8192));
+  cv::Mat background, diff;
+  cv::blur(grey, background, cv::Size(o.background_block_px, o.background_block_px),
+           cv::Point(-1, -1), cv::BORDER_REPLICATE);
+  cv::subtract(grey, background, diff, cv::noArray(), CV_16S);
+  cv::Mat light = diff > o.min_contrast;  // 0 / 255
+  const cv::Mat k3 = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  cv::morphologyEx(light, light, cv::MORPH_OPEN, k3);
+  cv::morphologyEx(light, light, cv::MORPH_CLOSE, k3);
+  if (o.bridge_px > 1) {
+    // Rejoin the light strips above and below a line of text that blur has
+    // spread over the plate's whole width.
+    cv::morphologyEx(light, light, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(1, o.bridge_px)));
+  }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(light, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  std::vector<TextRegion> plates;
+  for (const std::vector<cv::Point>& contour : contours) {
+    const double area = cv::contourArea(contour);
+    if (area < o.min_area_px || area > o.max_area_px) continue;
+    const cv::RotatedRect rect = cv::minAreaRect(contour);
+    const std::array<cv::Point2f, 4> quad = RotatedRectToQuad(rect);
+    const double w = cv::norm(quad[1] - quad[0]);
+    const double h = cv::norm(quad[3] - quad[0]);
+    if (h <= 0 || w / h < o.min_aspect || w / h > o.max_aspect) continue;
+    const double rectangularity = area / std::max(1.0f, rect.size.area());
+    if (rectangularity < o.min_rectangularity) continue;
+    ASSIGN_OR_RETURN(const std::vector<TextRegion> ink, PlateInkLines(grey, quad, o.ink));
+    if (ink.empty()) continue;
+    TextRegion plate;
+    plate.quad_px = quad;
+    plate.score = static_cast<float>(std::min(1.0, rectangularity));
+    plates.push_back(plate);
+  }
+  SortReadingOrder(&plates);
+  return plates;
+}
+
 }  // namespace signmap::ocr

@@ -21,6 +21,7 @@
 // Thread safety: Detect() is const and keeps no state; share freely.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -86,5 +87,86 @@ class DoorplateDetector final : public TextDetector {
   explicit DoorplateDetector(const DoorplateDetectorOptions& options) : options_(options) {}
   const DoorplateDetectorOptions options_;
 };
+
+// --- Blur-tolerant plate cues and the text line of a plate (issue 3) ---
+//
+// A far doorplate under horizontal motion blur loses the dark side borders
+// the filter above needs, and DB may find no text on it even in an upscaled
+// window. Two plain image cues cover that case:
+//   FindLightPlates: the plate as a light rectangle on the wall — pixels
+//     brighter than their local background mean, grown into a filled,
+//     rectangular blob of plate size (robust to horizontal blur: the bright
+//     area and the top/bottom borders survive it);
+//   PlateInkLines: the text lines inside a known plate quad — the plate is
+//     warped to a canonical rectangle, its ink (pixels well below the plate
+//     background) is projected onto rows, and each dense band of rows
+//     becomes a line quad mapped back through the plate homography.
+
+// The text lines inside a plate (frame px).
+struct PlateInkOptions {
+  // Canonical plate width the quad is warped to [px] (height by aspect).
+  int canonical_width_px = 128;  // >= 32
+  // Border margin left out on every side, fraction of the plate side.
+  float border_margin = 0.12f;  // [0, 0.3]
+  // Ink contrast: plate background (80th percentile of the interior) minus
+  // the 3rd percentile must reach this [grey levels]; a pixel is ink when it
+  // is darker than the background by max(min_ink_delta, ink_delta_ratio *
+  // that contrast).
+  double min_contrast = 30.0;  // > 0
+  double min_ink_delta = 12.0;
+  double ink_delta_ratio = 0.4;  // (0, 1)
+  // A row belongs to a band when at least row_ink_fraction of its interior
+  // pixels is ink
+  // and at least row_peak_fraction of the densest row's (the gap between
+  // two lines keeps a little ink: ascenders, descenders, blur).
+  float row_ink_fraction = 0.12f;  // (0, 1)
+  float row_peak_fraction = 0.3f;  // [0, 1)
+  // Band limits, fractions of the interior: height, width, and the part of
+  // the band's columns [first ink, last ink] that hold ink.
+  float min_band_height = 0.1f, max_band_height = 0.8f;
+  float min_band_width = 0.3f;
+  float min_column_coverage = 0.5f;
+  // Padding of a line quad, fraction of the band height (like the quiet
+  // zone DB's unclipping leaves).
+  float pad_ratio = 0.15f;  // [0, 1]
+  int max_lines = 3;        // > 0
+
+  absl::Status Validate() const;
+};
+
+// Lines of ink inside `plate` (TL, TR, BR, BL frame px) of the 8-bit grey
+// frame `grey`, top to bottom; score = the band's mean ink fraction.
+// Empty when the plate shows no line (too small, low contrast, no band).
+// Errors: INVALID_ARGUMENT for a wrong grey type or bad options.
+absl::StatusOr<std::vector<TextRegion>> PlateInkLines(const cv::Mat& grey,
+                                                      const std::array<cv::Point2f, 4>& plate,
+                                                      const PlateInkOptions& options = {});
+
+// Light rectangles that may be plates (frame px).
+struct LightPlateOptions {
+  // Local background: mean over a background_block_px square [px].
+  int background_block_px = 41;  // odd, >= 3
+  // A pixel is light when it exceeds its background by this [grey levels].
+  double min_contrast = 8.0;  // > 0
+  // Vertical closing [px] that rejoins the light strips above and below a
+  // text line blur has spread over the whole plate width (1 disables).
+  int bridge_px = 17;  // [1, 64]
+  // Blob limits: area of the filled outer contour [px²], width / height of
+  // its minimum-area rectangle, and contour area / rectangle area.
+  double min_area_px = 300.0, max_area_px = 12000.0;
+  double min_aspect = 0.9, max_aspect = 2.6;
+  double min_rectangularity = 0.75;  // (0, 1]
+  // Blobs must contain a text line (PlateInkLines with these options).
+  PlateInkOptions ink;
+
+  absl::Status Validate() const;
+};
+
+// Light, rectangular, plate-sized blobs of the BGR/grey frame that contain
+// an ink line; quads TL, TR, BR, BL of the blob's minimum-area rectangle,
+// score = rectangularity. Errors: INVALID_ARGUMENT for a bad frame (sides
+// under 16 px, see PrepareGrey) or options.
+absl::StatusOr<std::vector<TextRegion>> FindLightPlates(const cv::Mat& image,
+                                                        const LightPlateOptions& options = {});
 
 }  // namespace signmap::ocr
