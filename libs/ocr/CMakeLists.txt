@@ -12,11 +12,11 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc dnn freetype)
 
 signmap_cc_library(
   NAME ocr
-  SRCS rectify.cc model_paths.cc db_detector.cc ppocr_recognizer.cc
+  SRCS rectify.cc model_paths.cc db_detector.cc ppocr_recognizer.cc ctc_decode.cc
        detector_util.cc morph_detector.cc mser_detector.cc patch_features.cc patch_lr_model.cc
        patch_lr_detector.cc doorplate_detector.cc detector_registry.cc word_ink.cc
   HDRS text_types.h text_detector.h text_recognizer.h rectify.h model_paths.h db_detector.h
-       ppocr_recognizer.h
+       ppocr_recognizer.h ctc_decode.h
        detector_util.h morph_detector.h mser_detector.h patch_features.h patch_lr_model.h
        patch_lr_detector.h doorplate_detector.h detector_registry.h word_ink.h
   DEPS signmap::common absl::status absl::statusor absl::strings absl::synchronization
@@ -127,4 +127,22 @@ signmap_cc_test(
   LABELS models
   ENV OMP_THREAD_LIMIT=1
   TIMEOUT 300
+)
+
+# Digits-only PP-OCR on blurred simulator room numbers (true number lines of
+# `signmap eval ocr` frames) through the pipeline. Needs the models.
+signmap_cc_test(
+  NAME ocr_digit_recognition_frames_test
+  SRCS digit_recognition_frames_test.cc
+  DEPS signmap::ocr_pipeline signmap::eval
+  LABELS models
+  TIMEOUT 300
+)
+
+# Developer probe for recognition misses on the evaluation's door-area
+# frames: per-box digits-only reads, crops as PNG, CPU per frame.
+signmap_cc_binary(
+  NAME ocr_rec_probe
+  SRCS ocr_rec_probe.cc
+  DEPS signmap::ocr_pipeline signmap::eval opencv_imgcodecs
 )

@@ -222,5 +222,63 @@ TEST_F(CtcDecodeTest, EmptyAndBadShapes) {
   EXPECT_FALSE(bad.Validate().ok());
 }
 
+// Digit look-alikes: the classes of "S", "s", "$" and the fullwidth "５" and
+// "Ｓ" belong to the 5; "3" has none.
+TEST(CtcDigitLookAlikesTest, IndexesLookAlikesAndFullwidthForms) {
+  auto cs = MakePpocrCharset({"3", "5", "S", "s", "$", "\xEF\xBC\x95", "\xEF\xBC\xB3", "x"});
+  ASSERT_TRUE(cs.ok());
+  ASSERT_EQ(cs->digit_classes.size(), 2u);  // 3, 5
+  ASSERT_EQ(cs->digit_lookalike_classes.size(), 2u);
+  EXPECT_TRUE(cs->digit_lookalike_classes[0].empty());
+  EXPECT_EQ(cs->digit_lookalike_classes[1], (std::vector<int>{3, 4, 5, 6, 7}));
+}
+
+// A blurred "520" as PP-OCR saw it (seed 1 frame 96 of the evaluation, the
+// true crop): at the first digit "3" has 0.37 while the 5 is split between
+// "S" 0.30, "5" 0.22 and "$" 0.02. The digit-restricted argmax read "320";
+// scored with its look-alikes the 5 has 0.54.
+TEST(CtcDigitLookAlikesTest, DigitsOnlyScoresADigitWithItsLookAlikes) {
+  auto cs = MakePpocrCharset({"3", "5", "S", "$", "2", "0", "O"});
+  ASSERT_TRUE(cs.ok());
+  const int n = static_cast<int>(cs->symbols.size());
+  cv::Mat p = cv::Mat::zeros(5, n, CV_32FC1);
+  const auto set = [&](int t, std::vector<std::pair<int, float>> v) {
+    float rest = 1.0f;
+    for (auto [c, q] : v) {
+      p.at<float>(t, c) = q;
+      rest -= q;
+    }
+    p.at<float>(t, 0) += rest;  // the blank
+  };
+  set(0, {{1, 0.37f}, {3, 0.30f}, {2, 0.22f}, {4, 0.02f}});  // 3 / S / 5 / $
+  set(1, {});
+  set(2, {{5, 0.97f}});  // 2
+  set(3, {});
+  set(4, {{6, 0.81f}, {7, 0.15f}});  // 0 / O
+  CtcDecodeOptions folded;
+  auto r = CtcGreedyDecode(p, *cs, folded, /*digits_only=*/true);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->text, "520");
+  EXPECT_NEAR(r->confidence, (0.54f + 0.97f + 0.96f) / 3, 1e-5);
+  CtcDecodeOptions plain;
+  plain.fold_digit_lookalikes = false;
+  auto before = CtcGreedyDecode(p, *cs, plain, /*digits_only=*/true);
+  ASSERT_TRUE(before.ok());
+  EXPECT_EQ(before->text, "320");
+  // A word of look-alike letters only ("SOS") is still no number.
+  cv::Mat letters = cv::Mat::zeros(3, n, CV_32FC1);
+  letters.at<float>(0, 3) = 0.9f;  // S
+  letters.at<float>(1, 7) = 0.9f;  // O
+  letters.at<float>(2, 3) = 0.9f;  // S
+  for (int t = 0; t < 3; ++t) letters.at<float>(t, 0) = 0.1f;
+  auto sos = CtcGreedyDecode(letters, *cs, folded, /*digits_only=*/true);
+  ASSERT_TRUE(sos.ok());
+  EXPECT_EQ(sos->text, "");
+  // General text is not affected.
+  auto general = CtcGreedyDecode(p, *cs, folded, /*digits_only=*/false);
+  ASSERT_TRUE(general.ok());
+  EXPECT_EQ(general->text, "320");
+}
+
 }  // namespace
 }  // namespace signmap::ocr

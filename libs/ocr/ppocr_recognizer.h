@@ -10,7 +10,7 @@
 // classes: 0 = CTC blank, 1..6623 = lines of ppocr_keys_v1.txt, 6624 = space.
 //
 // The stock greedy decode drops word gaps ("Room512") and confuses 0/o
-// (shared/notes/ocr-models.md); CtcGreedyDecode below fixes both.
+// (shared/notes/ocr-models.md); CtcGreedyDecode (ctc_decode.h) fixes both.
 //
 // Cost on one core (ocr_dnn_bench, 2.1 GHz): ~28 / ~55 / ~100 ms per crop
 // for the 160 / 320 / 640 networks; loading all three with warm-up ~0.45 s.
@@ -29,19 +29,11 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "libs/ocr/ctc_decode.h"
 #include "libs/ocr/text_recognizer.h"
 #include "libs/ocr/text_types.h"
 
 namespace signmap::ocr {
-
-// The output classes of a CTC recognizer.
-struct CtcCharset {
-  // symbols[c] is the UTF-8 text of class c; symbols[0] (the blank) is "".
-  std::vector<std::string> symbols;
-  int blank_class = 0;
-  int space_class = -1;            // -1 when the charset has no space
-  std::vector<int> digit_classes;  // the classes of "0".."9" that exist
-};
 
 // Builds the PP-OCR charset: blank, then `keys` (one symbol per line of
 // ppocr_keys_v1.txt), then a space. Errors: INVALID_ARGUMENT for empty keys.
@@ -51,62 +43,6 @@ absl::StatusOr<CtcCharset> MakePpocrCharset(std::vector<std::string> keys);
 // Errors: NOT_FOUND (with the set-up hint) or INVALID_ARGUMENT for a file
 // that is empty.
 absl::StatusOr<CtcCharset> LoadPpocrCharset(const std::string& keys_path);
-
-struct CtcDecodeOptions {
-  // A blank step whose space probability exceeds this emits a space (once
-  // per gap): PP-OCR often puts the word gap on blank steps, where a plain
-  // argmax loses it.
-  float space_probability_threshold = 0.1f;  // (0, 1]
-  // Replace a "0" between two letters by "o" ("O" between capitals) and an
-  // "o"/"O" between two digits by "0" (ASCII only).
-  bool fix_zero_o_confusion = true;
-  // Digits-only mode: inside a word that holds a digit, a step whose best
-  // digit is below this probability emits nothing (it is punctuation, not a
-  // weak digit).
-  float digit_min_probability = 0.05f;  // [0, 1]
-
-  absl::Status Validate() const;
-};
-
-// Greedy CTC decode with the rules above.
-//   probabilities: T x C, CV_32FC1, one row of class probabilities per step;
-//                  C == charset.symbols.size().
-//   digits_only:   the line is first decoded normally and split into words;
-//                  words without a digit (after the 0/o fix) are dropped, the
-//                  others are decoded again over their steps with the argmax
-//                  restricted to the blank and the digits ("Room 512" ->
-//                  "512", "S12" -> "512"); the digits are concatenated
-//                  without spaces.
-// Runs of the same class collapse to one symbol unless a blank separates
-// them. Leading/trailing spaces are trimmed, inner runs collapse to one.
-// confidence = mean over emitted symbols of the maximum probability of their
-// run, spaces inferred from blank steps excluded (0 for an empty text).
-// Errors: INVALID_ARGUMENT on a shape mismatch or bad options.
-absl::StatusOr<RecognizedText> CtcGreedyDecode(const cv::Mat& probabilities,
-                                               const CtcCharset& charset,
-                                               const CtcDecodeOptions& options, bool digits_only);
-
-// One word of a CTC decode with the time steps (rows of `probabilities`)
-// its symbols were emitted on: where the network saw it.
-struct CtcWord {
-  std::string text;         // UTF-8, no spaces (after the 0/o fix)
-  int first_step = 0;       // first step of the run of its first symbol
-  int last_step = 0;        // last step of the run of its last symbol (inclusive)
-  float confidence = 0.0f;  // [0, 1] mean of its symbols' run maxima
-};
-
-struct CtcDecoded {
-  RecognizedText text;         // as CtcGreedyDecode returns it (text.words empty)
-  std::vector<CtcWord> words;  // left to right; joined by spaces = text.text
-};
-
-// CtcGreedyDecode, also returning the words with their steps. Digits-only:
-// the digits of all kept words form ONE word (the text has no spaces), from
-// the first digit's first step to the last digit's last step.
-absl::StatusOr<CtcDecoded> CtcGreedyDecodeWords(const cv::Mat& probabilities,
-                                                const CtcCharset& charset,
-                                                const CtcDecodeOptions& options,
-                                                bool digits_only);
 
 struct PpocrRecognizerOptions {
   // Widths of the networks to load (files ppocr_rec_v4_w<W>.onnx, converted
