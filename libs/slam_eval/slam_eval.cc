@@ -94,7 +94,9 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
     if (std::find_if(std::begin(kSlamEvalParts), std::end(kSlamEvalParts),
                      [&](const char* k) { return p == k; }) == std::end(kSlamEvalParts)) {
       return absl::InvalidArgumentError(
-          absl::StrCat("parts: unknown part \"", p, "\" (known: matching, laser, place, vo, ate)"));
+          absl::StrCat("parts: unknown part \"", p, "\" (known: ",
+                       absl::StrJoin(std::begin(kSlamEvalParts), std::end(kSlamEvalParts), ", "),
+                       ")"));
     }
   }
   std::error_code ec;
@@ -143,17 +145,23 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
     return part_times.size() < o.parts.size() ? write_report(/*done=*/false) : absl::OkStatus();
   };
 
-  if (Wants(o, "matching")) {
+  for (const std::string part : {"matching", "matching-tum"}) {
+    if (!Wants(o, part)) continue;
+    const bool tum_only = part == std::string("matching-tum");
     MatchingReportOptions m;
     const fs::path tum = fs::path(o.data_dir) / "tum_fr1_rpy";
     if (!o.data_dir.empty() && fs::is_directory(tum)) {
       m.tum_folder = tum.string();
     } else {
-      sum.skipped.push_back(absl::StrCat("matching on TUM: ", tum.string(), " is absent"));
+      sum.skipped.push_back(absl::StrCat(part, " on TUM: ", tum.string(), " is absent"));
+      if (tum_only) {
+        RETURN_IF_ERROR(part_done(part));
+        continue;
+      }
     }
     m.tum_pairs = o.quick ? 10 : 50;
-    m.sim_pairs = o.quick ? 10 : 40;
-    m.gaps = o.quick ? std::vector<int>{1} : std::vector<int>{1, 3, 5};
+    m.sim_pairs = tum_only ? 0 : o.quick ? 10 : 40;
+    m.gaps = o.quick || tum_only ? std::vector<int>{1} : std::vector<int>{1, 3, 5};
     m.log = o.log;  // each table as it is finished
     log("matching: G-ORB vs I-ORB ...\n");
     ASSIGN_OR_RETURN(MatchingReport report, BuildMatchingReport(m));
@@ -166,7 +174,7 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
     if (const size_t nl = details.find('\n'); details.rfind("## ", 0) == 0) details.erase(0, nl + 1);
     body += details;
     sum.matching = std::move(report);
-    RETURN_IF_ERROR(part_done("matching"));
+    RETURN_IF_ERROR(part_done(part));
   }
 
   if (Wants(o, "laser")) {
@@ -223,13 +231,18 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
     RETURN_IF_ERROR(part_done("place"));
   }
 
-  if (Wants(o, "vo")) {
+  for (const std::string part : {"vo", "vo-tum"}) {
+    if (!Wants(o, part)) continue;
     VoReportOptions v;
     const fs::path tum = fs::path(o.data_dir) / "tum_fr1_rpy";
     if (!o.data_dir.empty() && fs::is_directory(tum)) v.tum_folder = tum.string();
     v.quick = o.quick;
+    v.simulator = part == std::string("vo");
+    v.tum_starts = o.tum_starts;
+    v.tum_extractors = o.tum_extractors;
     v.log = o.log;
-    log("vo: monocular front end on the simulator and TUM fr1_rpy ...\n");
+    log(v.simulator ? "vo: monocular front end on the simulator and TUM fr1_rpy ...\n"
+                    : "vo-tum: monocular front end on TUM fr1_rpy ...\n");
     ASSIGN_OR_RETURN(VoReport report, BuildVoReport(v));
     for (const std::string& k : report.skipped) sum.skipped.push_back(k);
     body += absl::StrCat(
@@ -237,7 +250,7 @@ absl::StatusOr<SlamEvalSummary> RunSlamEvaluation(const SlamEvalOptions& o) {
         "Table 4)\n\n",
         report.markdown);
     sum.vo = std::move(report);
-    RETURN_IF_ERROR(part_done("vo"));
+    RETURN_IF_ERROR(part_done(part));
   }
 
   if (Wants(o, "ate")) {

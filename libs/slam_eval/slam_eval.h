@@ -14,6 +14,11 @@
 //             keyframes off / on (vo_report.h)
 //   ate       libs/trajectory_eval's APE / RPE against evo's stored results
 //             in data/trajectories_evo (evo_report.h)
+// and two TUM-only parts, not in the default list (minutes instead of the
+// whole evaluation's ~50 min):
+//   matching-tum  part matching on the TUM fr1_rpy pairs only (gap 1; mocap
+//                 and SIFT-refined truth), no simulator pairs
+//   vo-tum        part vo on TUM fr1_rpy only (tum_starts, tum_extractors)
 // Frames: map (REP-103), metres, radians.
 #pragma once
 
@@ -33,7 +38,8 @@
 namespace signmap::slam_eval {
 
 // The parts of the evaluation, in report order.
-inline constexpr const char* kSlamEvalParts[] = {"matching", "laser", "place", "vo", "ate"};
+inline constexpr const char* kSlamEvalParts[] = {"matching", "laser", "place", "vo", "ate",
+                                                  "matching-tum", "vo-tum"};
 
 struct SlamEvalOptions {
   std::string data_dir;  // the shared data folder; TUM / CARMEN parts skipped when absent
@@ -43,6 +49,10 @@ struct SlamEvalOptions {
   // with SLAM over its first 25 %, the hotel5 and office tours, a k = 8,
   // L = 3 vocabulary from 40 frames and fewer queries; vo: see vo_report.h.
   bool quick = false;
+  // Parts vo / vo-tum: TUM start frames and extractors (empty: vo_report.h's
+  // defaults).
+  std::vector<int> tum_starts;
+  std::vector<std::string> tum_extractors;
   std::ostream* log = nullptr;  // progress (optional)
   std::string command_line;     // recorded in the report
 };

@@ -111,6 +111,31 @@ TEST(SlamEvalTest, RejectsBadOptionsNamingTheField) {
   EXPECT_NE(s.status().message().find("parts"), std::string::npos);
 }
 
+// The TUM-only parts are known part names; without the data they are
+// skipped with a message naming the folder (and run no simulator work).
+TEST(SlamEvalTest, TumOnlyPartsAreSkippedWithoutData) {
+  SlamEvalOptions o;
+  o.data_dir = (fs::path(SIGNMAP_BINARY_DIR) / "no_such_data").string();
+  o.out_dir = (fs::path(SIGNMAP_BINARY_DIR) / "eval_slam_test_tum_skip").string();
+  o.parts = {"matching-tum", "vo-tum"};
+  absl::StatusOr<SlamEvalSummary> s = RunSlamEvaluation(o);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_FALSE(s->matching.has_value());
+  ASSERT_TRUE(s->vo.has_value());
+  EXPECT_TRUE(s->vo->sim.empty());
+  EXPECT_TRUE(s->vo->tum.empty());
+  ASSERT_EQ(s->skipped.size(), 2u);
+  EXPECT_NE(s->skipped[0].find("matching-tum on TUM"), std::string::npos) << s->skipped[0];
+  EXPECT_NE(s->skipped[1].find("TUM fr1_rpy"), std::string::npos) << s->skipped[1];
+  EXPECT_EQ(s->markdown.find("### Simulator drives"), std::string::npos);
+  // Bad TUM run options name the field.
+  o.parts = {"vo-tum"};
+  o.tum_extractors = {"X-ORB"};
+  s = RunSlamEvaluation(o);
+  EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(s.status().message().find("tum_extractors"), std::string::npos);
+}
+
 // Part ate: libs/trajectory_eval reproduces evo's stored results (rows of
 // the report), skipped without the shared data.
 TEST(SlamEvalTest, AtePartReproducesEvoResults) {

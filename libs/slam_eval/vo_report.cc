@@ -1,6 +1,7 @@
 #include "libs/slam_eval/vo_report.h"
 
 #include <algorithm>
+#include <map>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -24,6 +25,25 @@ std::string Rule(bool rotation_aware) { return rotation_aware ? "rotation-aware"
 
 std::string Metres(double v, int frames) {
   return frames > 0 ? absl::StrFormat("%.3f", v) : std::string("–");
+}
+
+// LOST frames grouped by the tracker's reason (the text before its first
+// ':', e.g. "too few matches"), most frequent first: "too few matches 240,
+// textureless image 10"; "–" when none.
+std::string LostReasonSummary(const vslam::SlamEvalResult& r) {
+  std::map<std::string, int> count;
+  for (const std::string& line : r.lost_reasons) {
+    // "frame 12: too few matches: 3 of 250 local map points < 15"
+    std::string why = line.substr(std::min(line.size(), line.find(": ") + 2));
+    why = why.substr(0, why.find(':'));
+    ++count[why.empty() ? "?" : why];
+  }
+  std::vector<std::pair<int, std::string>> sorted;
+  for (const auto& [why, n] : count) sorted.emplace_back(-n, why);
+  std::sort(sorted.begin(), sorted.end());
+  std::string out;
+  for (const auto& [n, why] : sorted) absl::StrAppend(&out, out.empty() ? "" : ", ", why, " ", -n);
+  return out.empty() ? "–" : out;
 }
 
 // Paper 002 Table 4 (TUM fr1_desk, fr1_desk2, fr1_xyz; five runs each, the
@@ -63,17 +83,17 @@ std::string SimTable(const std::vector<VoRun>& runs) {
 
 std::string TumTable(const std::vector<VoRun>& runs) {
   std::string md =
-      "| start frame | extractor | keyframe rule | frames | first OK frame | OK | LOST | not "
-      "init. | resets | keyframes inserted (by rotation) | map points | Sim(3) ATE [m] (frames) "
-      "| motionless estimate's Sim(3) ATE [m] | Track median [ms, wall] |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "| start frame | extractor | keyframe rule | frames | first OK frame | OK | LOST | LOST by "
+      "reason | not init. | resets | keyframes inserted (by rotation) | map points | Sim(3) ATE "
+      "[m] (frames) | motionless estimate's Sim(3) ATE [m] | Track median [ms, wall] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const VoRun& v : runs) {
     const vslam::SlamEvalResult& r = v.result;
     md += absl::StrFormat(
-        "| %d | %s | %s | %d | %s | %d | %d | %d | %d | %d (%d) | %d | %s (%d) | %s | %.1f |\n",
+        "| %d | %s | %s | %d | %s | %d | %d | %s | %d | %d | %d (%d) | %d | %s (%d) | %s | %.1f |\n",
         v.start_frame, v.extractor, Rule(v.rotation_aware), r.frames,
         r.first_ok_frame >= 0 ? absl::StrCat(r.first_ok_frame) : std::string("never"),
-        r.ok_frames, r.lost_frames, r.not_initialized_frames, r.resets, r.keyframes_inserted,
+        r.ok_frames, r.lost_frames, LostReasonSummary(r), r.not_initialized_frames, r.resets, r.keyframes_inserted,
         r.rotation_keyframes, r.map_points, Metres(r.sim3_ate_rmse_m, r.sim3_ate_frames),
         r.sim3_ate_frames, Metres(r.sim3_static_rmse_m, r.sim3_ate_frames), Median(r.track_ms));
   }
@@ -153,15 +173,23 @@ std::string FormatTumRun(const std::string& title, const vslam::SlamEvalResult& 
   return absl::StrFormat(
       "%s: %d frames; first OK frame %s; OK %d, LOST %d (resets %d), not initialized %d; Sim(3) "
       "ATE RMSE %s m over %d frames (motionless estimate %s m); keyframes %d in map (%d "
-      "inserted, %d by rotation); map points %d; Track median %.1f ms, max %.1f ms",
+      "inserted, %d by rotation); map points %d; Track median %.1f ms, max %.1f ms; LOST by "
+      "reason: %s",
       title, r.frames,
       r.first_ok_frame >= 0 ? absl::StrCat(r.first_ok_frame) : std::string("never"), r.ok_frames,
       r.lost_frames, r.resets, r.not_initialized_frames,
       Metres(r.sim3_ate_rmse_m, r.sim3_ate_frames), r.sim3_ate_frames, Metres(r.sim3_static_rmse_m, r.sim3_ate_frames), r.keyframes,
-      r.keyframes_inserted, r.rotation_keyframes, r.map_points, Median(r.track_ms), max_ms);
+      r.keyframes_inserted, r.rotation_keyframes, r.map_points, Median(r.track_ms), max_ms,
+      LostReasonSummary(r));
 }
 
 absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
+  for (int start : o.tum_starts)
+    if (start < 0) return absl::InvalidArgumentError("tum_starts: a start frame is < 0");
+  for (const std::string& ex : o.tum_extractors)
+    if (ex != "G-ORB" && ex != "I-ORB")
+      return absl::InvalidArgumentError(
+          absl::StrCat("tum_extractors: unknown extractor \"", ex, "\" (G-ORB or I-ORB)"));
   VoReport report;
   auto log = [&](const std::string& s) {
     if (o.log) *o.log << s << "\n" << std::flush;
@@ -169,8 +197,9 @@ absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
   const std::vector<std::string> extractors =
       o.quick ? std::vector<std::string>{"I-ORB"} : std::vector<std::string>{"G-ORB", "I-ORB"};
   const std::vector<std::string> worlds =
-      o.quick ? std::vector<std::string>{"hotel5"}
-              : std::vector<std::string>{"hotel5", "office", "loop"};
+      !o.simulator ? std::vector<std::string>{}
+      : o.quick    ? std::vector<std::string>{"hotel5"}
+                   : std::vector<std::string>{"hotel5", "office", "loop"};
   for (const std::string& world : worlds) {
     for (const std::string& ex : extractors) {
       for (bool rot : {false, true}) {
@@ -189,11 +218,15 @@ absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
   if (o.tum_folder.empty()) {
     report.skipped.push_back("vo on TUM fr1_rpy: the sequence folder is absent");
   } else {
-    const std::vector<int> starts = o.quick ? std::vector<int>{0} : std::vector<int>{0, 150, 300};
+    const std::vector<int> starts = !o.tum_starts.empty() ? o.tum_starts
+                                    : o.quick            ? std::vector<int>{0}
+                                                         : std::vector<int>{0, 150, 300};
+    const std::vector<std::string> tum_extractors =
+        !o.tum_extractors.empty() ? o.tum_extractors
+        : o.quick                 ? std::vector<std::string>{"G-ORB"}
+                                  : std::vector<std::string>{"G-ORB", "I-ORB"};
     for (int start : starts) {
-      // Quick: G-ORB, since I-ORB's clamped threshold (t = 60 on these
-      // high-variance frames) leaves too few features to track much.
-      for (const std::string& ex : o.quick ? std::vector<std::string>{"G-ORB"} : extractors) {
+      for (const std::string& ex : tum_extractors) {
         for (bool rot : {false, true}) {
           vslam::TumEvalOptions t;
           t.folder = o.tum_folder;
@@ -223,6 +256,7 @@ absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
       "length and are not comparable with ours.\n\n%s\n",
       defaults.keyframes.rotation_threshold_deg, defaults.keyframes.rotation_window_frames,
       defaults.keyframes.rotation_min_tracked, kPaperTable4);
+  if (o.simulator) {
   md += absl::StrFormat(
       "### Simulator drives (wheel odometry as prior and scale)\n\nThe first %.0f m of each "
       "tour, easy difficulty, 10 Hz, 640×480, seed 1. ATE over the frames tracked OK against "
@@ -243,6 +277,7 @@ absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
       "comparable. Other sequences than the paper's: compare the direction of the "
       "differences, not the values.\n\n",
       OursInTable4Form(report), "\n");
+  }
   md += "### TUM fr1_rpy (visual only: no odometry)\n\n";
   if (report.tum.empty()) {
     md += "Skipped: the sequence folder is absent.\n\n";
@@ -258,6 +293,26 @@ absl::StatusOr<VoReport> BuildVoReport(const VoReportOptions& o) {
         "floor an estimate must beat. Paper 002 gives no figures for fr1_rpy.\n\n",
         defaults.visual_only.init_min_frames, kTumMaxFrames,
         o.quick ? "First 150 frames (5 s) only (--quick)." : "Whole sequence from each start.");
+    std::string episodes;
+    for (const VoRun& v : report.tum) {
+      int shown = 0, total = 0;
+      for (const std::string& line : v.result.lost_reasons) {
+        if (line.find(" [after OK frame ") == std::string::npos) continue;
+        if (++total <= 12)
+          absl::StrAppend(&episodes, "- from ", v.start_frame, " ", v.extractor, " ",
+                          Rule(v.rotation_aware), ": ", line, "\n");
+        shown = std::min(total, 12);
+      }
+      if (total > shown)
+        absl::StrAppend(&episodes, "- from ", v.start_frame, " ", v.extractor, " ",
+                        Rule(v.rotation_aware), ": … ", total - shown, " more\n");
+    }
+    md += absl::StrCat(
+        "Loss episodes (the first LOST frame after an OK one; later frames of an episode and "
+        "re-initialization after a reset are in the LOST count but not here), with the last OK "
+        "frame's standing against the keyframe rules — paper 002's rotation rule can only have "
+        "fired there if it was within 20 frames and μ of rotation of its keyframe:\n\n",
+        episodes.empty() ? "none\n" : episodes, "\n");
     md += absl::StrCat("Tracking losses, standard → rotation-aware keyframe rule:\n\n",
                        TumLossSummary(report.tum), "\nAll figures:\n\n", TumTable(report.tum),
                        "\n");

@@ -30,6 +30,12 @@ struct VoReportOptions {
   // Quick: hotel5 10 m, I-ORB, off / on; TUM: 150 frames from offset 0,
   // G-ORB, off / on.
   bool quick = false;
+  // False: TUM runs only (part vo-tum of `signmap eval slam`).
+  bool simulator = true;
+  // TUM start offsets; empty: the defaults above ({0, 150, 300}; quick {0}).
+  std::vector<int> tum_starts;
+  // TUM extractors; empty: the defaults above (G-ORB and I-ORB; quick G-ORB).
+  std::vector<std::string> tum_extractors;
   std::ostream* log = nullptr;  // one line per run (optional)
 };
 

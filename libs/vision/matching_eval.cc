@@ -84,7 +84,8 @@ absl::Status CheckView(const RgbdView& v, const CameraIntrinsics& k, const char*
 std::string ExtractorKey(const OrbExtractorOptions& o) {
   return absl::StrCat(static_cast<int>(o.threshold_mode), "/", o.fixed_threshold, "/", o.alpha,
                       "/", o.min_threshold, "/", o.max_threshold, "/", o.num_features, "/",
-                      o.scale_factor, "/", o.num_levels, "/", o.cell_size_px);
+                      o.scale_factor, "/", o.num_levels, "/", o.cell_size_px, "/",
+                      o.fallback_ratio, "/", o.fallback_floor);
 }
 
 // Ground truth at `stamp_s`: linear position and slerp between the bracketing
@@ -175,12 +176,15 @@ std::vector<MethodSpec> Table3Methods(int k) {
   eq3.constraints.affine_constraint = false;
   OrbExtractorOptions unclamped = i;
   unclamped.max_threshold = 254;
+  OrbExtractorOptions no_fallback = i;
+  no_fallback.fallback_ratio = 0.0;
   MatcherOptions eq45 = full;
   eq45.constraints.geometric_constraint = false;
   return {
       {"G-ORB", g, bf},           {"G-ORB bf", g, plain},    {"G-ORB ratio", g, ratio},
       {"I-ORB eq2", i, bf},       {"I-ORB eq2+3", i, eq3},   {"I-ORB eq2+4-5", i, eq45},
       {"I-ORB", i, full},         {"I-ORB no clamp", unclamped, full},
+      {"I-ORB no fallback", no_fallback, full},
       {"G-ORB+constr.", g, full},
   };
 }

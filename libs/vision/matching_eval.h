@@ -147,6 +147,8 @@ struct MethodSpec {
 //   I-ORB eq2+4-5    + affine-invariant constraint only
 //   I-ORB            adaptive t + eq 3 + eqs 4–5 (paper 002)
 //   I-ORB no clamp   the same with eq 2 unclamped above (max_threshold 254)
+//   I-ORB no fallback  the same without the per-cell minThFAST fallback
+//                    (eq 2 alone, as before; orb_extractor.h)
 //   G-ORB+constr.    t = 20 + eq 3 + eqs 4–5 (constraints without eq 2)
 std::vector<MethodSpec> Table3Methods(int k = 20);
 

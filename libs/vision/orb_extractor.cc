@@ -81,22 +81,56 @@ std::vector<int> FeaturesPerLevel(const OrbExtractorOptions& o) {
 // FAST corners of one level, spread over the grid: within each cell corners
 // are ranked by FAST score; the quota is filled by rank (every cell's best,
 // then every cell's second best, ...), ties in rank broken by score.
-std::vector<cv::KeyPoint> DetectOnLevel(const cv::Mat& level, int threshold, int quota,
-                                        int cell_size) {
+// fallback_threshold in (0, threshold): a cell without a corner at
+// `threshold` is searched again at it (ORB-SLAM's minThFAST); *fallback
+// counts the corners so found that are in the output.
+std::vector<cv::KeyPoint> DetectOnLevel(const cv::Mat& level, int threshold,
+                                        int fallback_threshold, int quota, int cell_size,
+                                        int* fallback) {
   std::vector<cv::KeyPoint> out;
   if (quota <= 0 || level.cols <= 2 * kEdge + 6 || level.rows <= 2 * kEdge + 6) return out;
   const cv::Rect roi(kEdge, kEdge, level.cols - 2 * kEdge, level.rows - 2 * kEdge);
   std::vector<cv::KeyPoint> corners;
   cv::FAST(level(roi), corners, threshold, /*nonmaxSuppression=*/true,
            cv::FastFeatureDetector::TYPE_9_16);
-  if (corners.empty()) return out;
   const int cells_x = (roi.width + cell_size - 1) / cell_size;
-  std::vector<std::vector<int>> cells(cells_x * ((roi.height + cell_size - 1) / cell_size));
+  const int cells_y = (roi.height + cell_size - 1) / cell_size;
+  std::vector<std::vector<int>> cells(cells_x * cells_y);
   for (int i = 0; i < static_cast<int>(corners.size()); ++i) {
     const int c = static_cast<int>(corners[i].pt.x) / cell_size +
                   cells_x * (static_cast<int>(corners[i].pt.y) / cell_size);
     cells[c].push_back(i);
   }
+  const int first_fallback = static_cast<int>(corners.size());
+  if (fallback_threshold > 0 && fallback_threshold < threshold) {
+    // FAST needs 3 px of ring around a candidate: the window is the cell grown
+    // by 3 px (the level keeps kEdge px beyond the ROI), so the corners found
+    // inside the cell are exactly the cell's.
+    constexpr int kRing = 3;
+    std::vector<cv::KeyPoint> found;
+    for (int cy = 0; cy < cells_y; ++cy) {
+      for (int cx = 0; cx < cells_x; ++cx) {
+        std::vector<int>& cell = cells[cx + cells_x * cy];
+        if (!cell.empty()) continue;
+        const cv::Rect in_roi(cx * cell_size, cy * cell_size,
+                              std::min(cell_size, roi.width - cx * cell_size),
+                              std::min(cell_size, roi.height - cy * cell_size));
+        const cv::Rect window(roi.x + in_roi.x - kRing, roi.y + in_roi.y - kRing,
+                              in_roi.width + 2 * kRing, in_roi.height + 2 * kRing);
+        found.clear();
+        cv::FAST(level(window), found, fallback_threshold, /*nonmaxSuppression=*/true,
+                 cv::FastFeatureDetector::TYPE_9_16);
+        for (cv::KeyPoint kp : found) {
+          kp.pt += cv::Point2f(window.x - roi.x, window.y - roi.y);  // ROI coordinates
+          if (!in_roi.contains(cv::Point(static_cast<int>(kp.pt.x), static_cast<int>(kp.pt.y))))
+            continue;
+          cell.push_back(static_cast<int>(corners.size()));
+          corners.push_back(kp);
+        }
+      }
+    }
+  }
+  if (corners.empty()) return out;
   struct Ranked {
     int rank;
     float response;
@@ -117,6 +151,7 @@ std::vector<cv::KeyPoint> DetectOnLevel(const cv::Mat& level, int threshold, int
                     });
   out.reserve(n);
   for (size_t i = 0; i < n; ++i) {
+    if (ranked[i].index >= first_fallback) ++*fallback;
     cv::KeyPoint kp = corners[ranked[i].index];
     kp.pt += cv::Point2f(kEdge, kEdge);
     out.push_back(kp);
@@ -149,6 +184,12 @@ class GridOrbExtractor final : public OrbExtractor {
     f.fast_threshold = options_.threshold_mode == FastThresholdMode::kFixed
                            ? options_.fixed_threshold
                            : AdaptiveFastThreshold(f.image_variance, options_);
+    if (options_.fallback_ratio > 0.0) {
+      const int fallback =
+          static_cast<int>(std::lround(options_.fallback_ratio * f.fast_threshold));
+      if (fallback >= options_.fallback_floor && fallback < f.fast_threshold)
+        f.fallback_threshold = fallback;
+    }
 
     // The pyramid is built like cv::ORB's (each level from the previous one,
     // INTER_LINEAR_EXACT) so that our level coordinates agree with the level
@@ -165,7 +206,8 @@ class GridOrbExtractor final : public OrbExtractor {
         level = next;
       }
       std::vector<cv::KeyPoint> kps =
-          DetectOnLevel(level, f.fast_threshold, per_level_[l], options_.cell_size_px);
+          DetectOnLevel(level, f.fast_threshold, f.fallback_threshold, per_level_[l],
+                        options_.cell_size_px, &f.fallback_keypoints);
       for (cv::KeyPoint& kp : kps) {
         kp.angle = IntensityCentroidAngle(level, kp.pt, umax_);
         kp.pt *= static_cast<float>(scale);
@@ -216,6 +258,10 @@ absl::Status OrbExtractorOptions::Validate() const {
   if (min_threshold < 1 || min_threshold > 254) return OutOfRange("min_threshold", "not in [1, 254]");
   if (max_threshold < min_threshold || max_threshold > 254)
     return OutOfRange("max_threshold", "not in [min_threshold, 254]");
+  if (!(fallback_ratio >= 0.0 && fallback_ratio < 1.0))
+    return OutOfRange("fallback_ratio", "not in [0, 1)");
+  if (fallback_floor < 1 || fallback_floor > 254)
+    return OutOfRange("fallback_floor", "not in [1, 254]");
   return absl::OkStatus();
 }
 
@@ -234,6 +280,7 @@ OrbExtractorOptions GOrbExtractorOptions() {
 OrbExtractorOptions IOrbExtractorOptions() {
   OrbExtractorOptions o;
   o.threshold_mode = FastThresholdMode::kAdaptiveVariance;
+  o.fallback_ratio = 0.35;  // ORB-SLAM's minThFAST / iniThFAST = 7 / 20
   return o;
 }
 

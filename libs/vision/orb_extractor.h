@@ -6,7 +6,28 @@
 //            t = α · (1/n) Σ_i (I(x_i) − Ī)²,   α = 0.01,
 //          i.e. α times the grey-level variance of the whole image (n is "the
 //          total number of pixels of the image", so one t per image, used on
-//          every pyramid level), clamped to [min_threshold, max_threshold].
+//          every pyramid level), clamped to [min_threshold, max_threshold],
+//          with ORB-SLAM's low-texture fallback per grid cell (below).
+//
+// Low-texture cells (our adaptation, documented; the paper says nothing about
+// them). Paper 002 builds on ORB-SLAM ("the same as the traditional ORB SLAM
+// system [28]") and replaces its fixed FAST threshold (iniThFAST = 20) by eq
+// 2. ORB-SLAM's extractor searches every grid cell that yields no corner at
+// iniThFAST again at minThFAST = 7, i.e. at 7/20 = 0.35 of the threshold;
+// I-ORB keeps that ratio: a cell of a level without a corner at eq 2's t is
+// searched again at round(0.35 · t) (fallback_ratio). Without it eq 2
+// starves the low-contrast regions of a high-variance image: on TUM fr1_rpy
+// the image variance is 5,500–9,800 grey², t = 55–98 (60 after the clamp),
+// and frame 0 keeps 39 keypoints in 10 of 48 80-px cells where G-ORB keeps
+// 826 in 30 (orb_extractor_test.cc prints the figures of 13 frames). The
+// ratio rather than ORB-SLAM's absolute 7 because at t = 60 a fallback of 7
+// turns ~96 % of frame 0's keypoints into weak corners and costs matching
+// accuracy (TUM fr1_rpy, 50 pairs at gap 1, share correct at 3 px: 66.7 %
+// without a fallback, 59.0 % with 7, 60.8 % with the ratio; G-ORB 57.0 %),
+// while the ratio already gives I-ORB G-ORB's tracking on the sequence (0
+// LOST frames from frame 0, against 250 without a fallback). G-ORB keeps
+// fallback_ratio = 0 (off), so its figures are those of a plain
+// fixed-threshold ORB.
 //
 // Both variants share everything else so that a comparison isolates the
 // threshold: an 8-level pyramid (scale 1.2), features per level in proportion
@@ -63,11 +84,24 @@ struct OrbExtractorOptions {
   // unclamped; see the "I-ORB no clamp" row of the evaluation).
   int min_threshold = 5;
   int max_threshold = 60;
+  // Low-texture fallback: a grid cell of a level with no FAST corner at the
+  // threshold t is searched again at round(fallback_ratio · t) when that is
+  // at least fallback_floor (and below t). fallback_ratio 0 = off (G-ORB's
+  // default); I-ORB: 0.35, ORB-SLAM's minThFAST / iniThFAST = 7 / 20. The
+  // floor [grey levels] is ORB-SLAM's minThFAST itself, so the fallback
+  // works only from t ≈ 20 (ORB-SLAM's own operating point) up: below, eq 2's
+  // t is already low and a cell without a corner is blank. Measured on the
+  // simulator's office corridor (t ≈ 8–10): a fallback of 7 there adds noise
+  // corners on blank walls and the two-view initialization's points on a
+  // true surface drop from 94.7 % to 89.2 % (initializer_test.cc).
+  double fallback_ratio = 0.0;
+  int fallback_floor = 7;
 
   // INVALID_ARGUMENT naming the field when a value is out of range
   // (num_features in [1, 100000], scale_factor in (1, 4], num_levels in
   // [1, 16], cell_size_px in [8, 512], thresholds in [1, 254] with
-  // min ≤ max, alpha finite and > 0).
+  // min ≤ max, fallback_ratio in [0, 1), fallback_floor in [1, 254], alpha
+  // finite and > 0).
   absl::Status Validate() const;
 };
 
@@ -76,6 +110,8 @@ struct OrbFeatures {
   std::vector<cv::KeyPoint> keypoints;  // level-0 pixels, see the file comment
   cv::Mat descriptors;                  // CV_8UC1, keypoints.size() × 32 (256 bits)
   int fast_threshold = 0;               // the threshold used [grey levels]
+  int fallback_threshold = 0;           // the fallback threshold used (0: none) [grey levels]
+  int fallback_keypoints = 0;           // keypoints from cells searched at it
   double image_variance = 0.0;          // grey-level variance of the image [grey²]
 };
 
@@ -102,7 +138,8 @@ absl::StatusOr<std::unique_ptr<OrbExtractor>> CreateOrbExtractor(
     const OrbExtractorOptions& options);
 
 // The G-ORB and I-ORB defaults: OrbExtractorOptions{} with threshold_mode
-// kFixed (t = 20) or kAdaptiveVariance (α = 0.01).
+// kFixed (t = 20, no fallback) or kAdaptiveVariance (α = 0.01, fallback
+// ratio 0.35).
 OrbExtractorOptions GOrbExtractorOptions();
 OrbExtractorOptions IOrbExtractorOptions();
 

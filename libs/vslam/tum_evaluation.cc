@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
 #include "absl/strings/str_cat.h"
@@ -10,6 +12,26 @@
 #include "libs/vision/matching_eval.h"
 
 namespace signmap::vslam {
+namespace {
+
+double AngleDeg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / M_PI; }
+
+// The ground-truth pose nearest in time to `stamp_s` (mocap at 100 Hz: within
+// 5 ms; the rotation diagnostics below need no interpolation), or null
+// beyond 20 ms.
+const datasets::StampedPose3D* NearestTruth(const std::vector<datasets::StampedPose3D>& gt,
+                                            double stamp_s) {
+  auto it = std::lower_bound(
+      gt.begin(), gt.end(), stamp_s,
+      [](const datasets::StampedPose3D& p, double t) { return p.stamp_s < t; });
+  const datasets::StampedPose3D* best = nullptr;
+  if (it != gt.end()) best = &*it;
+  if (it != gt.begin() && (!best || stamp_s - (it - 1)->stamp_s < best->stamp_s - stamp_s))
+    best = &*(it - 1);
+  return best && std::abs(best->stamp_s - stamp_s) <= 0.02 ? best : nullptr;
+}
+
+}  // namespace
 
 absl::Status TumEvalOptions::Validate() const {
   if (folder.empty()) return absl::InvalidArgumentError("tum eval: folder is empty");
@@ -39,6 +61,45 @@ absl::StatusOr<SlamEvalResult> EvaluateOnTum(const TumEvalOptions& options) {
   }
   SlamEvalResult r;
   bool ever_ok = false;
+  // For the loss diagnostics: the last keyframe inserted and the last OK frame.
+  int last_kf_frame = -1, last_ok_frame = -1, last_ok_tracked = 0;
+  Eigen::Isometry3d T_last_kf = Eigen::Isometry3d::Identity();
+  double last_kf_stamp = 0, last_ok_stamp = 0;
+  bool previous_ok = false;
+  // The first LOST frame of an episode gets where it stands against the
+  // keyframe rules: "[after OK frame 340 (120 tracked): 4 frames and 3.2°
+  // (estimate; 3.4° true) since keyframe 336, 1.1° true rotation since frame
+  // 340]". Paper 002's rule can only have fired if that last OK frame had
+  // > μ since its keyframe within 20 frames.
+  auto episode_note = [&](int k, double stamp_s) -> std::string {
+    if (!previous_ok || last_ok_frame < 0) return "";
+    std::string note = absl::StrFormat("after OK frame %d (%d tracked)", last_ok_frame,
+                                       last_ok_tracked);
+    if (last_kf_frame >= 0) {
+      const Eigen::Isometry3d& T_ok = r.estimate.poses.back();
+      std::string true_kf = "?";
+      const datasets::StampedPose3D* a = NearestTruth(seq->groundtruth, last_kf_stamp);
+      const datasets::StampedPose3D* b = NearestTruth(seq->groundtruth, last_ok_stamp);
+      if (a && b) {
+        true_kf = absl::StrFormat(
+            "%.1f°", AngleDeg(a->T_world_sensor().linear().transpose() *
+                              b->T_world_sensor().linear()));
+      }
+      absl::StrAppendFormat(&note, ": %d frames and %.1f° (estimate; %s true) since keyframe "
+                            "frame %d", last_ok_frame - last_kf_frame,
+                            AngleDeg(T_last_kf.linear().transpose() * T_ok.linear()), true_kf,
+                            last_kf_frame);
+    }
+    const datasets::StampedPose3D* a = NearestTruth(seq->groundtruth, last_ok_stamp);
+    const datasets::StampedPose3D* b = NearestTruth(seq->groundtruth, stamp_s);
+    if (a && b) {
+      absl::StrAppendFormat(&note, ", %.1f° true rotation from it to frame %d",
+                            AngleDeg(a->T_world_sensor().linear().transpose() *
+                                     b->T_world_sensor().linear()),
+                            k);
+    }
+    return absl::StrCat(" [", note, "]");
+  };
   // rgb.txt entries (all 723 frames; depth is not needed for monocular).
   const size_t end = options.max_frames > 0
                          ? std::min(seq->rgb.size(), static_cast<size_t>(options.start_frame +
@@ -72,7 +133,9 @@ absl::StatusOr<SlamEvalResult> EvaluateOnTum(const TumEvalOptions& options) {
         break;
       case TrackingState::kLost:
         ++r.lost_frames;
-        r.lost_reasons.push_back(absl::StrFormat("frame %d: %s", k, t->reason));
+        r.lost_reasons.push_back(absl::StrFormat("frame %d: %s%s", k, t->reason,
+                                                 episode_note(static_cast<int>(k),
+                                                              entry.rgb_stamp_s)));
         break;
       case TrackingState::kNotInitialized:
         if (ever_ok) {
@@ -82,6 +145,17 @@ absl::StatusOr<SlamEvalResult> EvaluateOnTum(const TumEvalOptions& options) {
           ++r.not_initialized_frames;
         }
         break;
+    }
+    previous_ok = t->state == TrackingState::kOk;
+    if (previous_ok) {
+      last_ok_frame = static_cast<int>(k);
+      last_ok_tracked = t->num_tracked;
+      last_ok_stamp = entry.rgb_stamp_s;
+      if (t->keyframe_inserted) {
+        last_kf_frame = static_cast<int>(k);
+        last_kf_stamp = entry.rgb_stamp_s;
+        T_last_kf = t->T_map_camera;
+      }
     }
   }
   r.resets = (*vo)->num_resets();
