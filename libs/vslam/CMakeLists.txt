@@ -55,6 +55,15 @@ signmap_cc_test(
   LABELS vslam
 )
 
+# Wheel odometry in the tracker (per-frame prior, odometry edges, weak
+# tracking) on the `loop` world's truth.
+signmap_cc_test(
+  NAME vslam_tracker_odometry_test
+  SRCS tracker_odometry_test.cc
+  DEPS signmap::vslam signmap::vslam_eval
+  LABELS vslam
+)
+
 # Loop closing (loop_closing.h) on the `loop` and hotel5 worlds, simulator truth.
 signmap_cc_test(
   NAME vslam_loop_closing_test

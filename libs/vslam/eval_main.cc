@@ -10,6 +10,7 @@
 //                      [--planar_sigma_m 0.01] [--odometry_prior_sigma 0.05]
 //                      [--odometry_noise_scale 1] [--global_ba ITERATIONS]
 //                      [--half_resolution 0|1] [--speed_m_s 0.5]
+//                      [--num_features 1000]
 //   signmap-eval-vslam --tum FOLDER [--start_frame 0] [--max_frames 0]
 //                      [--rotation_aware 0|1] [--mu_deg 10] [--orb iorb|gorb]
 //                      [--init_min_frames 5] [--kf_max_frames 10]
@@ -17,7 +18,9 @@
 // images with the freiburg1 calibration; ATE is Sim(3)-aligned.
 // --dump PREFIX writes TUM trajectories (camera in `map`, unaligned) for
 // error curves: PREFIX_{est,truth,odom}.txt (frames tracked OK) and
-// PREFIX_kf_{est,truth,odom}.txt (the final map's keyframes).
+// PREFIX_kf_{est,truth,odom}.txt (the final map's keyframes), and
+// PREFIX_frames.txt (per frame: state, tracked points, keyframe, local BA
+// residuals, reason; SlamEvalResult::frame_log).
 #include <cstdio>
 #include <string>
 
@@ -43,12 +46,19 @@ bool WriteTum(const std::string& path, const signmap::trajectory_eval::Trajector
   return std::fclose(f) == 0;
 }
 
+bool WriteLines(const std::string& path, const std::vector<std::string>& lines) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  for (const std::string& l : lines) std::fprintf(f, "%s\n", l.c_str());
+  return std::fclose(f) == 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   signmap::vslam::SimEvalOptions o;
   std::string tum, orb = "iorb", dump;
-  int start_frame = 0, max_frames = 0;
+  int start_frame = 0, max_frames = 0, num_features = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
     bool ok = true;
@@ -110,6 +120,8 @@ int main(int argc, char** argv) {
         in.cx = (in.cx + 0.5) / 2 - 0.5;
         in.cy = (in.cy + 0.5) / 2 - 0.5;
       }
+    } else if (flag == "--num_features") {
+      ok = absl::SimpleAtoi(value, &num_features) && num_features > 0;
     } else if (flag == "--speed_m_s") {
       ok = absl::SimpleAtod(value, &o.drive.cruise_speed_m_s) && o.drive.cruise_speed_m_s > 0;
     } else if (flag == "--global_ba") {
@@ -141,6 +153,7 @@ int main(int argc, char** argv) {
   }
   o.vo.orb = orb == "gorb" ? signmap::vision::GOrbExtractorOptions()
                            : signmap::vision::IOrbExtractorOptions();
+  if (num_features > 0) o.vo.orb.num_features = num_features;
   const std::string title =
       (tum.empty() ? o.drive.world : tum) + " " + (orb == "gorb" ? "G-ORB" : "I-ORB") +
       (o.vo.keyframes.rotation_aware ? " rotation-aware KF" : " standard KF") +
@@ -169,7 +182,8 @@ int main(int argc, char** argv) {
                     WriteTum(dump + "_odom.txt", r->odometry) &&
                     WriteTum(dump + "_kf_est.txt", r->keyframe_estimate) &&
                     WriteTum(dump + "_kf_truth.txt", r->keyframe_truth) &&
-                    WriteTum(dump + "_kf_odom.txt", r->keyframe_odometry);
+                    WriteTum(dump + "_kf_odom.txt", r->keyframe_odometry) &&
+                    WriteLines(dump + "_frames.txt", r->frame_log);
     if (!ok) {
       std::fprintf(stderr, "signmap-eval-vslam: --dump %s: cannot write\n", dump.c_str());
       return 1;

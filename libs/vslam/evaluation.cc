@@ -96,6 +96,12 @@ absl::StatusOr<SlamEvalResult> EvaluateOnSimulator(const SimEvalOptions& options
       for (const auto& [id, kf] : (*vo)->map().keyframes()) snapshot[id] = {kf.frame_index, kf.T_cw};
     }
     r.keyframe_frame.push_back(t->keyframe_inserted);
+    r.frame_log.push_back(absl::StrFormat(
+        "%d %.3f %s %d %d %d %d %.3f %.3f %d %d %d %s", f.index, f.stamp_s,
+        TrackingStateName(t->state), t->num_tracked, t->num_features, t->keyframe_inserted ? 1 : 0,
+        t->mapping.ba.poses, t->mapping.ba.initial_rmse_px, t->mapping.ba.final_rmse_px,
+        t->mapping.ba.removed_observations, t->mapping.new_points, t->mapping.culled_points,
+        t->reason.empty() ? "-" : t->reason));
     ++r.frames;
     r.distance_m = f.distance_m;
     if (t->keyframe_inserted) ++r.keyframes_inserted;

@@ -76,6 +76,10 @@ struct SlamEvalResult {
   std::vector<double> track_ms;        // wall time of each Track call [ms]
   std::vector<bool> keyframe_frame;    // per frame: a keyframe was inserted
   std::vector<std::string> lost_reasons;  // one per LOST frame
+  // One line per frame (diagnostics, eval_main's --dump PREFIX_frames.txt):
+  // "index stamp state tracked features keyframe ba_poses ba_rmse0_px
+  // ba_rmse1_px ba_removed new_points culled reason".
+  std::vector<std::string> frame_log;
   trajectory_eval::Trajectory estimate, truth;  // OK frames, T_map_camera
   trajectory_eval::Trajectory odometry;         // OK frames, camera from odometry only
   // Final map keyframes (stamp of their frame): estimate, truth, odometry.

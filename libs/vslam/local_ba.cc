@@ -128,6 +128,7 @@ absl::StatusOr<LocalBaStats> AdjustKeyframes(const PinholeCamera& camera,
       const KeyFrame* ka = map->keyframe(a);
       const KeyFrame* kb = map->keyframe(b);
       if (!ka->has_odometry_prior || !kb->has_odometry_prior) continue;  // visual-only
+      if (o.odometry_breaks.count(b)) continue;  // odometry not continuous (relocalized)
       if (!pose_index.count(a)) add_pose(a, true);
       if (!pose_index.count(b)) add_pose(b, true);
       const OdometryIncrement inc = OdometryCameraIncrement(ka->odometry, kb->odometry, o);

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <set>
 
 #include "absl/status/statusor.h"
 #include "libs/vslam/camera.h"
@@ -47,23 +48,27 @@ struct LocalBaOptions {
   int max_fixed_keyframes = 10;
   int max_iterations = 10;     // Levenberg–Marquardt iterations per round
   // Absolute priors from wheel odometry on the free keyframes (σ of the
-  // rotation [rad] and translation [m] parts of T_cw); <= 0 disables. The
-  // odometry pose drifts without bound: with these priors a full lap of
-  // `loop` (640×480, 0.5 m/s) ends at 0.218 m ATE against 0.092 m for
-  // odometry alone. Turning them off together with odometry_edges on gave
-  // 0.187 m there and 0.124 m against 0.395 m at 320×240 / 1 m/s, but lost
-  // tracking (90 frames, 3 resets) in the loop-closing test's 600-feature
-  // configuration, so both stay at their old values by default.
-  double odometry_prior_sigma_rad = 0.05;
-  double odometry_prior_sigma_m = 0.05;
+  // rotation [rad] and translation [m] parts of T_cw); <= 0 disables (the
+  // default). The odometry pose drifts without bound: with 0.05 / 0.05 a
+  // full lap of `loop` (640×480, 0.5 m/s) ended at 0.218 m ATE against
+  // 0.092 m for odometry alone; the relative odometry edges below carry the
+  // wheels' information without the drift.
+  double odometry_prior_sigma_rad = 0.0;
+  double odometry_prior_sigma_m = 0.0;
   // Relative wheel-odometry factors between consecutive keyframes (by id):
-  // the increment T_c1_c2 that the odometry gives through T_base_camera, weighted by `odometry_noise` in base_link. A
-  // keyframe next to a free one that is not in the window enters as a
-  // fixed pose. They carry the metric scale and the wheels' heading through
-  // corners where the images have little parallax.
-  // Off by default (see odometry_prior_sigma_*; opt-in until the tracking
-  // losses it caused with 600 features are understood).
-  bool odometry_edges = false;
+  // the increment T_c1_c2 that the odometry gives through T_base_camera,
+  // weighted by `odometry_noise` in base_link. A keyframe next to a free one
+  // that is not in the window enters as a fixed pose. They carry the metric
+  // scale and the wheels' heading through corners where the images have
+  // little parallax. On by default; they once lost tracking with 600
+  // features at 320×240 — that was a too-small map after initialization
+  // (VisualOdometryOptions::weak_tracking_points), not the edges.
+  bool odometry_edges = true;
+  // Keyframe ids whose odometry does not continue the previous keyframe's
+  // (the first keyframe after a relocalization — a kidnap, or a map built in
+  // another session): no odometry edge (local BA, loop correction) ends at
+  // them. The tracker fills it.
+  std::set<int64_t> odometry_breaks;
   WheelOdometryNoise odometry_noise;
   // Planar motion (ground robot, camera rigidly mounted, flat floor): the
   // odometry increment's roll/pitch and vertical parts are known to be zero

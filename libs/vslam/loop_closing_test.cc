@@ -1,7 +1,7 @@
 // Loop closing against the simulator's truth: on the `loop` world (driven
 // past its start so the first corridor is seen again) a loop is closed
 // between keyframes whose true positions are close, and the correction
-// lowers the keyframe ATE (to within 10 % of odometry alone, not below it);
+// lowers the keyframe ATE, to below odometry alone;
 // on a straight hotel5 drive no loop is closed. Low resolution (320×240) keeps the
 // binary short.
 #include "libs/vslam/loop_closing.h"
@@ -197,14 +197,17 @@ TEST(LoopClosingTest, LoopWorldClosesAtTheStart) {
               "true distance of the two keyframes %.2f m\n",
               r.before.ate_m, r.after.ate_m, r.before.odometry_ate_m, r.before.keyframes,
               (r.loop_truth_a - r.loop_truth_b).norm());
-  // Measured (seed 1): loop keyframe 287 (frame 726) ↔ keyframe 0, true
-  // distance 0.53 m, 188 inliers, correction 1.45 m / 7.0 deg; keyframe ATE
-  // 0.470 m before, 0.412 m after, odometry 0.407 m; 0 lost frames.
+  // Measured (seed 1), before the odometry edges were on by default:
+  // keyframe ATE 0.470 m before, 0.412 m after, odometry 0.407 m. With the
+  // edges, the per-frame odometry prior and weak-tracking keyframes
+  // (signmap-eval-vslam with this test's camera, 2026-12-13, before the
+  // extractor's fallback_ratio change): 0 lost, one loop, keyframe ATE
+  // 0.092 m before, 0.061 m after, odometry 0.401 m.
   EXPECT_LT((r.loop_truth_a - r.loop_truth_b).norm(), 1.0);
   EXPECT_EQ(r.loops.size(), 1u);
-  EXPECT_LT(r.after.ate_m, r.before.ate_m - 0.03);
-  // Not (yet) below odometry alone: within 10 % of it.
-  EXPECT_LT(r.after.ate_m, 1.10 * r.before.odometry_ate_m);
+  EXPECT_LT(r.after.ate_m, 0.9 * r.before.ate_m);
+  // Below odometry alone.
+  EXPECT_LT(r.after.ate_m, r.before.odometry_ate_m);
   EXPECT_EQ(r.resets, 0);
   EXPECT_EQ(r.lost, 0);
 }

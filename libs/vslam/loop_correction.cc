@@ -223,6 +223,7 @@ absl::StatusOr<LoopCorrectionStats> CorrectLoop(const PinholeCamera& camera, int
       const KeyFrame* a = map->keyframe(ids[k - 1]);
       const KeyFrame* b = map->keyframe(ids[k]);
       if (!a->has_odometry_prior || !b->has_odometry_prior) continue;
+      if (ba != nullptr && ba->odometry_breaks.count(ids[k])) continue;  // relocalized
       optim::PoseGraphEdge3D e;
       e.from = static_cast<int>(k - 1);
       e.to = static_cast<int>(k);

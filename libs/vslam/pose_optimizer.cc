@@ -7,13 +7,31 @@ namespace signmap::vslam {
 namespace {
 
 // Robust cost, gradient system of the active set at T.
+// The prior's residual at T: [angle-axis(R_E); t_E], E = T_prior · T⁻¹. With
+// the left update T ← exp(d) · T used here, E ← E · exp(d)⁻¹ and, for E near
+// the identity, the residual moves by −d (Jacobian −I).
+Eigen::Matrix<double, 6, 1> PriorResidual(const PosePrior& prior, const Eigen::Isometry3d& T) {
+  const Eigen::Isometry3d E = prior.T_cw * T.inverse();
+  const Eigen::AngleAxisd aa(E.linear());
+  Eigen::Matrix<double, 6, 1> r;
+  r.head<3>() = aa.angle() * aa.axis();
+  r.tail<3>() = E.translation();
+  return r;
+}
+
 double BuildSystem(const PinholeCamera& cam, const std::vector<PoseObservation>& obs,
                    const std::vector<bool>& active, const Eigen::Isometry3d& T, bool robust,
-                   double huber_delta, Eigen::Matrix<double, 6, 6>* H,
+                   double huber_delta, const PosePrior* prior, Eigen::Matrix<double, 6, 6>* H,
                    Eigen::Matrix<double, 6, 1>* g) {
   H->setZero();
   g->setZero();
   double cost = 0;
+  if (prior != nullptr) {
+    const Eigen::Matrix<double, 6, 1> r = PriorResidual(*prior, T);
+    cost += r.dot(prior->information * r);
+    *H += prior->information;
+    *g -= prior->information * r;
+  }
   for (size_t i = 0; i < obs.size(); ++i) {
     if (!active[i]) continue;
     const Eigen::Vector3d pc = T * obs[i].p_w;
@@ -60,7 +78,8 @@ Eigen::Isometry3d Retract(const Eigen::Matrix<double, 6, 1>& d, const Eigen::Iso
 }  // namespace
 
 PoseRefineResult RefinePose(const PinholeCamera& cam, const std::vector<PoseObservation>& obs,
-                            Eigen::Isometry3d* T_cw, const PoseRefineOptions& o) {
+                            Eigen::Isometry3d* T_cw, const PoseRefineOptions& o,
+                            const PosePrior* prior) {
   PoseRefineResult res;
   res.inlier.assign(obs.size(), true);
   if (obs.empty()) return res;
@@ -71,7 +90,7 @@ PoseRefineResult RefinePose(const PinholeCamera& cam, const std::vector<PoseObse
     double lambda = 1e-3;
     Eigen::Matrix<double, 6, 6> H;
     Eigen::Matrix<double, 6, 1> g;
-    double cost = BuildSystem(cam, obs, res.inlier, T, robust, delta, &H, &g);
+    double cost = BuildSystem(cam, obs, res.inlier, T, robust, delta, prior, &H, &g);
     for (int it = 0; it < o.iterations_per_round; ++it) {
       Eigen::Matrix<double, 6, 6> A = H;
       A.diagonal() += lambda * H.diagonal().cwiseMax(1e-9);
@@ -80,7 +99,7 @@ PoseRefineResult RefinePose(const PinholeCamera& cam, const std::vector<PoseObse
       const Eigen::Isometry3d T_new = Retract(step, T);
       Eigen::Matrix<double, 6, 6> H_new;
       Eigen::Matrix<double, 6, 1> g_new;
-      const double cost_new = BuildSystem(cam, obs, res.inlier, T_new, robust, delta, &H_new, &g_new);
+      const double cost_new = BuildSystem(cam, obs, res.inlier, T_new, robust, delta, prior, &H_new, &g_new);
       if (cost_new < cost) {
         T = T_new;
         H = H_new;

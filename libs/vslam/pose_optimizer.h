@@ -21,6 +21,17 @@ struct PoseObservation {
   double inv_sigma2 = 1.0;  // 1 / level variance [1/px²]
 };
 
+// An optional Gaussian prior on the pose, e.g. the wheel-odometry increment
+// since the last keyframe applied to that keyframe's pose. Error
+// E = T_cw_prior · T_cw⁻¹ (a motion of the camera frame), residual
+// [angle-axis of R_E (rad); t_E (m)] weighted by `information` (order:
+// rotation xyz, translation xyz; symmetric positive semi-definite). Not
+// robustified; it does not take part in the inlier test.
+struct PosePrior {
+  Eigen::Isometry3d T_cw = Eigen::Isometry3d::Identity();
+  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
 struct PoseRefineOptions {
   int rounds = 4;
   int iterations_per_round = 10;
@@ -33,8 +44,10 @@ struct PoseRefineResult {
   double rmse_px = 0.0;      // over the inliers, final pose
 };
 
-// Refines *T_cw (map → camera) in place.
+// Refines *T_cw (map → camera) in place; `prior` (may be null) adds its
+// term to every round.
 PoseRefineResult RefinePose(const PinholeCamera& camera, const std::vector<PoseObservation>& obs,
-                            Eigen::Isometry3d* T_cw, const PoseRefineOptions& options = {});
+                            Eigen::Isometry3d* T_cw, const PoseRefineOptions& options = {},
+                            const PosePrior* prior = nullptr);
 
 }  // namespace signmap::vslam

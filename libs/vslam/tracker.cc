@@ -53,6 +53,11 @@ absl::Status VisualOdometryOptions::Validate() const {
     return absl::InvalidArgumentError("vo: init_min_baseline_m must be > 0");
   if (init_max_frames < 2) return absl::InvalidArgumentError("vo: init_max_frames must be >= 2");
   if (init_min_matches < 8) return absl::InvalidArgumentError("vo: init_min_matches must be >= 8");
+  if (init_min_points < 0) return absl::InvalidArgumentError("vo: init_min_points must be >= 0");
+  if (weak_tracking_points < 0)
+    return absl::InvalidArgumentError("vo: weak_tracking_points must be >= 0");
+  if (!(odometry_pose_prior_max_chi2 > 0))
+    return absl::InvalidArgumentError("vo: odometry_pose_prior_max_chi2 must be > 0");
   if (min_features < 1) return absl::InvalidArgumentError("vo: min_features must be >= 1");
   if (min_tracked < 6) return absl::InvalidArgumentError("vo: min_tracked must be >= 6");
   if (!(search_radius_px > 0)) return absl::InvalidArgumentError("vo: search_radius_px must be > 0");
@@ -111,7 +116,27 @@ void VisualOdometry::Reset() {
   last_frame_.reset();
   last_keyframe_id_ = last_keyframe_index_ = reference_keyframe_id_ = -1;
   lost_count_ = 0;
+  anchor_ = {};
+  odometry_break_pending_ = false;
+  mapper_.options.ba.odometry_breaks.clear();
   ++resets_;
+}
+
+bool VisualOdometry::OdometryPosePrior(const Pose2D& odometry, PosePrior* prior) const {
+  if (!options_.odometry_pose_prior || options_.visual_only.enabled || !anchor_.valid) return false;
+  Eigen::Isometry3d T_cw_anchor = anchor_.T_cw;
+  if (anchor_.keyframe_id >= 0) {
+    const KeyFrame* kf = map_.keyframe(anchor_.keyframe_id);
+    if (kf == nullptr) return false;
+    T_cw_anchor = kf->T_cw;
+  }
+  // T_c1_c2 from odometry and its information for E = T_c1_c2⁻¹ · T_c1_c2(est)
+  // in frame c2 (local_ba.h); with T_c1_c2(est) = T_cw_anchor · T_cw⁻¹ that is
+  // E = T_cw_prior · T_cw⁻¹ with T_cw_prior = T_c1_c2⁻¹ · T_cw_anchor.
+  const OdometryIncrement inc = OdometryCameraIncrement(anchor_.odometry, odometry, mapper_.options.ba);
+  prior->T_cw = inc.T_c1_c2.inverse() * T_cw_anchor;
+  prior->information = inc.information;
+  return true;
 }
 
 absl::StatusOr<TrackResult> VisualOdometry::Track(double stamp_s, const cv::Mat& image,
@@ -155,7 +180,7 @@ absl::StatusOr<TrackResult> VisualOdometry::Track(double stamp_s, const cv::Mat&
   } else if (!initialized_) {
     TryInitialize(frame, odometry, T_map_cam_pred, &result);
   } else {
-    if (!need_relocalization_) TrackLocalMap(frame, T_map_cam_pred, &result);
+    if (!need_relocalization_) TrackLocalMap(frame, T_map_cam_pred, odometry, &result);
     if (result.state == TrackingState::kOk && keyframe_db_ != nullptr &&
         result.num_tracked < options_.relocalization_check_ratio * last_num_tracked_)
       VerifyByRelocalization(frame, odometry, &result);
@@ -237,6 +262,14 @@ void VisualOdometry::TryInitialize(Frame& frame, const Pose2D& odometry,
         rot_err, dir_err));
     return;
   }
+  const int num_points = static_cast<int>(
+      std::count(tv->triangulated.begin(), tv->triangulated.end(), true));
+  if (!visual_only && num_points < options_.init_min_points) {
+    // Keep the reference: a later frame has more baseline, more parallax.
+    result->reason = absl::StrFormat("initializing: %d triangulated points < %d", num_points,
+                                     options_.init_min_points);
+    return;
+  }
   // Metric scale from odometry; map points in `map`.
   // (visual_only: median depth of the initial points = init_median_depth.)
   const double scale = visual_only ? MedianDepthScale(tv->points_c1, tv->triangulated,
@@ -285,6 +318,7 @@ void VisualOdometry::TryInitialize(Frame& frame, const Pose2D& odometry,
   init_ref_.reset();
   last_keyframe_id_ = reference_keyframe_id_ = kf2_id;
   last_keyframe_index_ = frame.index;
+  anchor_ = {true, kf2_id, Eigen::Isometry3d::Identity(), odometry};
   result->state = TrackingState::kOk;
   result->reason.clear();
   result->initialized_now = true;
@@ -323,7 +357,7 @@ std::vector<int64_t> VisualOdometry::LocalKeyframes(const Frame& previous) const
 }
 
 void VisualOdometry::TrackLocalMap(Frame& frame, const Eigen::Isometry3d& T_map_cam_pred,
-                                   TrackResult* result) {
+                                   const Pose2D& odometry, TrackResult* result) {
   result->state = TrackingState::kLost;
   const std::vector<int64_t> local_kfs =
       last_frame_ ? LocalKeyframes(*last_frame_) : std::vector<int64_t>{last_keyframe_id_};
@@ -383,7 +417,9 @@ void VisualOdometry::TrackLocalMap(Frame& frame, const Eigen::Isometry3d& T_map_
   } catch (const cv::Exception&) {
     // Keep the odometry prediction.
   }
-  auto refine = [&](Eigen::Isometry3d* T) {
+  PosePrior prior;
+  const bool have_prior = OdometryPosePrior(odometry, &prior);
+  auto refine = [&](Eigen::Isometry3d* T, bool with_prior) {
     std::vector<PoseObservation> obs;
     std::vector<int> idx;
     for (size_t i = 0; i < frame.size(); ++i) {
@@ -392,20 +428,31 @@ void VisualOdometry::TrackLocalMap(Frame& frame, const Eigen::Isometry3d& T_map_
                      frame.pyramid.InvSigma2(frame.keypoints[i].octave)});
       idx.push_back(static_cast<int>(i));
     }
-    const PoseRefineResult r = RefinePose(camera_, obs, T);
+    const PoseRefineResult r = RefinePose(camera_, obs, T, {}, with_prior ? &prior : nullptr);
     for (size_t k = 0; k < idx.size(); ++k)
       if (!r.inlier[k]) frame.map_points[idx[k]] = -1;
     return r.inliers;
   };
-  int inliers = refine(&T_cw);
+  int inliers = refine(&T_cw, false);
   if (inliers >= options_.min_tracked) {
-    // Narrow second search with the refined pose, then refine again.
+    // Narrow second search with the refined pose, then refine again, with
+    // the odometry prior unless the visual pose contradicts it (a kidnap, a
+    // wrong anchor).
     frame.T_cw = T_cw;
     ProjectionSearchOptions narrow = search;
     narrow.radius_px = 3.0;
     visible.clear();
     SearchByProjection(camera_, map_, local_points, narrow, &frame, &visible);
-    inliers = refine(&T_cw);
+    bool use_prior = false;
+    if (have_prior) {
+      const Eigen::Isometry3d E = prior.T_cw * T_cw.inverse();
+      const Eigen::AngleAxisd aa(E.linear());
+      Eigen::Matrix<double, 6, 1> r;
+      r.head<3>() = aa.angle() * aa.axis();
+      r.tail<3>() = E.translation();
+      use_prior = r.dot(prior.information * r) <= options_.odometry_pose_prior_max_chi2;
+    }
+    inliers = refine(&T_cw, use_prior);
   }
   frame.T_cw = T_cw;
   if (!options_.localization_only)
@@ -434,11 +481,20 @@ void VisualOdometry::InsertKeyframe(Frame& frame, const Pose2D& odometry, TrackR
   q.rotation_since_keyframe_deg =
       last_kf ? RotationDeg(last_kf->T_cw.linear() * frame.T_cw.linear().transpose()) : 0.0;
   result->keyframe_reason = DecideKeyframe(options_.keyframes, q);
+  if (result->keyframe_reason == KeyframeReason::kNone && q.frames_since_keyframe > 0 &&
+      q.tracked_points < options_.weak_tracking_points &&
+      q.tracked_points > options_.keyframes.min_tracked)
+    result->keyframe_reason = KeyframeReason::kTrackedRatio;  // weak tracking
   if (result->keyframe_reason == KeyframeReason::kNone) return;
   KeyFrame& kf = map_.AddKeyFrame(frame, odometry);
   kf.map_points = frame.map_points;  // registered by the mapper
   SetOdometryPrior(&kf);
   const int64_t kf_id = kf.id;
+  if (odometry_break_pending_) {
+    mapper_.options.ba.odometry_breaks.insert(kf_id);
+    odometry_break_pending_ = false;
+  }
+  anchor_ = {true, kf_id, Eigen::Isometry3d::Identity(), odometry};
   IndexKeyFrame(kf_id);  // BoW vector + database (tracker_bow.cc)
   result->mapping = mapper_.ProcessKeyFrame(camera_, kf_id, &map_);
   SyncKeyframeDatabase();  // keyframes culled by local mapping leave the database

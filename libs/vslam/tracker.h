@@ -61,6 +61,7 @@
 #include "libs/vslam/map.h"
 #include "libs/vslam/relocalizer.h"
 #include "libs/vslam/motion_model.h"
+#include "libs/vslam/pose_optimizer.h"
 
 namespace signmap::vslam {
 
@@ -86,8 +87,33 @@ struct VisualOdometryOptions {
   double init_min_baseline_m = 0.25;  // camera displacement by odometry before trying
   int init_max_frames = 30;           // a reference older than this is replaced
   int init_min_matches = 100;
+  // With odometry: points the two-view initialization must triangulate.
+  // Fewer: the reference is kept and a later frame (more baseline) tried.
+  // (100, ORB-SLAM's figure, kept `loop` at 320x240 / 600 features from
+  // initializing for 146 frames; see weak_tracking_points instead.)
+  int init_min_points = 50;
+  // A frame tracking fewer points than this (and more than
+  // keyframes.min_tracked) is made a keyframe at once (reported as
+  // kTrackedRatio), so that its new points keep tracking alive. On `loop` at
+  // 320x240 / 600 features the map had 48 points after initialization; the
+  // next frames tracked 59, 44 (0.92 of the reference, no keyframe by the
+  // standard rule), 19: LOST, relocalization failed, three resets.
+  int weak_tracking_points = 50;
   double init_max_rotation_error_deg = 3.0;  // vision vs odometry
   double init_max_direction_error_deg = 30.0;
+
+  // With odometry: the motion-only refinement of every frame gets a prior,
+  // the pose of the last keyframe (as local BA and loop correction left it)
+  // or relocalized frame moved by the wheel-odometry increment since, with
+  // local BA's odometry noise model (mapping.ba.odometry_noise, planar
+  // sigmas). It is dropped for a frame whose visual pose disagrees with it
+  // by more than odometry_pose_prior_max_chi2 (6 dof). Off by default: with
+  // it on, LoopClosingTest's drive (loop, 2 laps, 320x240, 600 features)
+  // lost 11 frames after the features dropped to 171-250 per frame, closed
+  // no loop and ended at 12.1 m keyframe ATE; with it off the same drive
+  // loses none and closes the loop (0.190 -> 0.118 m, odometry 0.398 m).
+  bool odometry_pose_prior = false;
+  double odometry_pose_prior_max_chi2 = 100.0;
 
   int min_features = 100;    // fewer: "textureless image"
   int min_tracked = 20;      // inliers after pose refinement, else LOST
@@ -176,7 +202,10 @@ class VisualOdometry {
   Eigen::Isometry3d OdometryCameraDelta(const Pose2D& a, const Pose2D& b) const;
   void TryInitialize(Frame& frame, const Pose2D& odometry, const Eigen::Isometry3d& T_map_cam_pred,
                      TrackResult* result);
-  void TrackLocalMap(Frame& frame, const Eigen::Isometry3d& T_map_cam_pred, TrackResult* result);
+  void TrackLocalMap(Frame& frame, const Eigen::Isometry3d& T_map_cam_pred, const Pose2D& odometry,
+                     TrackResult* result);
+  // The odometry prior of the frame at `odometry` (false: none).
+  bool OdometryPosePrior(const Pose2D& odometry, PosePrior* prior) const;
   std::vector<int64_t> LocalKeyframes(const Frame& previous) const;
   void InsertKeyframe(Frame& frame, const Pose2D& odometry, TrackResult* result);
   void Reset();
@@ -223,6 +252,17 @@ class VisualOdometry {
   int64_t reference_keyframe_id_ = -1;
   int lost_count_ = 0;
   int resets_ = 0;
+  // Anchor of the per-frame odometry prior: the last keyframe made here (its
+  // current pose) or, after a relocalization, the relocalized frame.
+  struct OdometryAnchor {
+    bool valid = false;
+    int64_t keyframe_id = -1;  // -1: T_cw below
+    Eigen::Isometry3d T_cw = Eigen::Isometry3d::Identity();
+    Pose2D odometry;
+  };
+  OdometryAnchor anchor_;
+  // The next keyframe starts a new odometry segment (mapping.ba.odometry_breaks).
+  bool odometry_break_pending_ = false;
   // `map` ← `odom`, fixed at each initialization (identity at the first).
   Eigen::Isometry3d T_map_odom_ = Eigen::Isometry3d::Identity();
 };

@@ -44,6 +44,7 @@ absl::StatusOr<std::unique_ptr<VisualOdometry>> VisualOdometry::Create(
   }
   t.initialized_ = t.ever_initialized_ = true;
   t.need_relocalization_ = true;
+  t.odometry_break_pending_ = true;  // the map's odometry is another session's
   return vo;
 }
 
@@ -168,6 +169,11 @@ void VisualOdometry::VerifyByRelocalization(Frame& frame, const Pose2D& odometry
 void VisualOdometry::AcceptRelocalization(Frame& frame, const Pose2D& odometry,
                                           const RelocalizationResult& r, TrackResult* result) {
   need_relocalization_ = false;
+  // The odometry may have jumped (kidnap, another session): the next
+  // keyframe gets no odometry edge to the one before it, and the per-frame
+  // odometry prior starts from this frame.
+  odometry_break_pending_ = true;
+  anchor_ = {true, -1, frame.T_cw, odometry};
   result->state = TrackingState::kOk;
   result->reason.clear();
   result->relocalized_keyframe_id = r.keyframe_id;
