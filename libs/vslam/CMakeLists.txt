@@ -14,12 +14,9 @@ signmap_cc_library(
   DEPS signmap::vision signmap::common signmap::bow absl::status absl::statusor absl::strings
        absl::str_format Eigen3::Eigen opencv_core opencv_calib3d
 )
-# Local BA through libs/optim (Ceres) when that library is part of the build
-# (libs/optim is configured before libs/vslam: folders are added in order).
-if(TARGET signmap::optim)
-  target_link_libraries(signmap_vslam PUBLIC signmap::optim)
-  target_compile_definitions(signmap_vslam PRIVATE SIGNMAP_VSLAM_HAVE_OPTIM=1)
-endif()
+# Local BA, global BA and the loop's pose graph run on libs/optim (Ceres,
+# required; libs/optim is configured before libs/vslam).
+target_link_libraries(signmap_vslam PUBLIC signmap::optim)
 # SimVocabularyPath() (keyframe_bow.cc, vocabulary_lookup.h) falls back to the
 # source tree it was compiled from when SIGNMAP_SOURCE_DIR is unset.
 set_property(SOURCE keyframe_bow.cc APPEND PROPERTY COMPILE_DEFINITIONS

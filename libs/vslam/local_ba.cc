@@ -6,9 +6,7 @@
 #include <set>
 #include <vector>
 
-#ifdef SIGNMAP_VSLAM_HAVE_OPTIM
 #include "libs/optim/bundle_adjustment.h"
-#endif
 
 namespace signmap::vslam {
 
@@ -56,15 +54,6 @@ OdometryIncrement OdometryCameraIncrement(const Pose2D& a, const Pose2D& b,
   return inc;
 }
 
-bool LocalBundleAdjustmentAvailable() {
-#ifdef SIGNMAP_VSLAM_HAVE_OPTIM
-  return true;
-#else
-  return false;
-#endif
-}
-
-#ifdef SIGNMAP_VSLAM_HAVE_OPTIM
 namespace {
 
 // Bundle adjustment of the `local` keyframes' poses and the points they see,
@@ -181,13 +170,9 @@ absl::StatusOr<LocalBaStats> AdjustKeyframes(const PinholeCamera& camera,
 }
 
 }  // namespace
-#endif
 
 absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
                                                const LocalBaOptions& o, Map* map) {
-#ifndef SIGNMAP_VSLAM_HAVE_OPTIM
-  return absl::UnimplementedError("local BA: built without libs/optim");
-#else
   if (map->keyframe(keyframe_id) == nullptr)
     return absl::NotFoundError("local BA: no such keyframe");
   // Local keyframes: the keyframe and its best covisible ones.
@@ -212,15 +197,11 @@ absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int6
   std::vector<int64_t> fixed;
   for (const auto& [neg, kf] : fixed_sorted) fixed.push_back(kf);
   return AdjustKeyframes(camera, local, fixed, o, o.max_iterations, map);
-#endif
 }
 
 absl::StatusOr<LocalBaStats> GlobalBundleAdjust(const PinholeCamera& camera,
                                                 const LocalBaOptions& o, int max_iterations,
                                                 Map* map) {
-#ifndef SIGNMAP_VSLAM_HAVE_OPTIM
-  return absl::UnimplementedError("global BA: built without libs/optim");
-#else
   if (map->num_keyframes() < 2) return LocalBaStats{};
   if (max_iterations < 1) return absl::InvalidArgumentError("global BA: max_iterations must be >= 1");
   std::vector<int64_t> local;
@@ -228,7 +209,6 @@ absl::StatusOr<LocalBaStats> GlobalBundleAdjust(const PinholeCamera& camera,
   const std::vector<int64_t> fixed = {local.front()};  // the oldest holds the gauge
   local.erase(local.begin());
   return AdjustKeyframes(camera, local, fixed, o, max_iterations, map);
-#endif
 }
 
 }  // namespace signmap::vslam

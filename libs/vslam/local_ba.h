@@ -7,10 +7,6 @@
 // pose) and relative odometry factors to the keyframes before and after it
 // (odometry_edges). After the solve, observations that fail the χ² test are
 // removed from the map. GlobalBundleAdjust does the same over the whole map.
-//
-// When the tree is built without libs/optim (SIGNMAP_VSLAM_HAVE_OPTIM
-// undefined), LocalBundleAdjust returns UNIMPLEMENTED and the map is left as
-// it is.
 #pragma once
 
 #include <Eigen/Core>
@@ -100,9 +96,6 @@ struct OdometryIncrement {
 };
 OdometryIncrement OdometryCameraIncrement(const Pose2D& a, const Pose2D& b,
                                           const LocalBaOptions& options);
-
-// True when libs/optim was linked.
-bool LocalBundleAdjustmentAvailable();
 
 absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
                                                const LocalBaOptions& options, Map* map);

@@ -81,7 +81,7 @@ LocalMappingStats LocalMapper::ProcessKeyFrame(const PinholeCamera& camera, int6
     }
   }
   // 4. Local BA.
-  if (options.local_ba && LocalBundleAdjustmentAvailable()) {
+  if (options.local_ba) {
     absl::StatusOr<LocalBaStats> ba = LocalBundleAdjust(camera, kf_id, options.ba, map);
     if (ba.ok()) {
       stats.ba_ran = true;

@@ -11,9 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "libs/vslam/loop_closing.h"
 
-#ifdef SIGNMAP_VSLAM_HAVE_OPTIM
 #include "libs/optim/pose_graph.h"
-#endif
 
 namespace signmap::vslam {
 namespace {
@@ -101,9 +99,6 @@ absl::StatusOr<LoopCorrectionStats> CorrectLoop(const PinholeCamera& camera, int
                                                 int64_t cand_id, const LoopVerification& v,
                                                 const LoopClosingOptions& o,
                                                 const LocalBaOptions* ba, Map* map) {
-#ifndef SIGNMAP_VSLAM_HAVE_OPTIM
-  return absl::UnimplementedError("loop closing: built without libs/optim (pose graph)");
-#else
   if (absl::Status s = o.Validate(); !s.ok()) return s;
   if (map->keyframe(kf_id) == nullptr)
     return absl::NotFoundError(absl::StrCat("keyframe_id: no keyframe ", kf_id));
@@ -279,18 +274,17 @@ absl::StatusOr<LoopCorrectionStats> CorrectLoop(const PinholeCamera& camera, int
   }
   for (auto& [pid, p] : map->mutable_points()) map->UpdatePoint(pid);
   stats.correction = Twc(*map->keyframe(kf_id)) * original[kf_id].inverse();
-  if (o.global_ba_iterations > 0 && ba != nullptr && LocalBundleAdjustmentAvailable()) {
+  if (o.global_ba_iterations > 0 && ba != nullptr) {
     absl::StatusOr<LocalBaStats> b = GlobalBundleAdjust(camera, *ba, o.global_ba_iterations, map);
     if (b.ok()) {
       stats.global_ba_ran = true;
       stats.correction = Twc(*map->keyframe(kf_id)) * original[kf_id].inverse();
     }
-  } else if (o.local_ba_after && ba != nullptr && LocalBundleAdjustmentAvailable()) {
+  } else if (o.local_ba_after && ba != nullptr) {
     absl::StatusOr<LocalBaStats> b = LocalBundleAdjust(camera, kf_id, *ba, map);
     if (b.ok()) stats.correction = Twc(*map->keyframe(kf_id)) * original[kf_id].inverse();
   }
   return stats;
-#endif
 }
 
 }  // namespace signmap::vslam

@@ -299,7 +299,7 @@ void VisualOdometry::TryInitialize(Frame& frame, const Pose2D& odometry,
     map_.UpdatePoint(pid);
     frame.map_points[j] = pid;
   }
-  if (options_.mapping.local_ba && LocalBundleAdjustmentAvailable()) {
+  if (options_.mapping.local_ba) {
     // Both keyframes fixed would leave nothing for the poses; hold the first
     // (the odometry baseline keeps the scale close, see local_ba.h).
     absl::StatusOr<LocalBaStats> ba = LocalBundleAdjust(camera_, kf2_id, options_.mapping.ba, &map_);
