@@ -61,6 +61,14 @@ signmap_cc_test(
   LABELS vslam
 )
 
+# The scale window of local mapping (wheel-odometry scale) on office's truth.
+signmap_cc_test(
+  NAME vslam_scale_window_test
+  SRCS scale_window_test.cc
+  DEPS signmap::vslam signmap::vslam_eval
+  LABELS vslam
+)
+
 # Loop closing (loop_closing.h) on the `loop` and hotel5 worlds, simulator truth.
 signmap_cc_test(
   NAME vslam_loop_closing_test

@@ -10,7 +10,9 @@
 //                      [--planar_sigma_m 0.01] [--odometry_prior_sigma 0.05]
 //                      [--odometry_noise_scale 1] [--global_ba ITERATIONS]
 //                      [--half_resolution 0|1] [--speed_m_s 0.5]
-//                      [--num_features 1000]
+//                      [--num_features 1000] [--scale_window_period 20]
+//                      [--scale_window_keyframes 50] [--scale_window_iterations 5]
+//                      [--odometry_pose_prior 0|1] [--odometry_pose_prior_max_chi2 100]
 //   signmap-eval-vslam --tum FOLDER [--start_frame 0] [--max_frames 0]
 //                      [--rotation_aware 0|1] [--mu_deg 10] [--orb iorb|gorb]
 //                      [--init_min_frames 5] [--kf_max_frames 10]
@@ -124,6 +126,18 @@ int main(int argc, char** argv) {
       ok = absl::SimpleAtoi(value, &num_features) && num_features > 0;
     } else if (flag == "--speed_m_s") {
       ok = absl::SimpleAtod(value, &o.drive.cruise_speed_m_s) && o.drive.cruise_speed_m_s > 0;
+    } else if (flag == "--scale_window_period") {
+      // Scale window of local mapping (local_mapping.h): period in keyframes, 0 = off.
+      ok = absl::SimpleAtoi(value, &o.vo.mapping.scale_window_period);
+    } else if (flag == "--scale_window_keyframes") {
+      ok = absl::SimpleAtoi(value, &o.vo.mapping.scale_window_keyframes);
+    } else if (flag == "--scale_window_iterations") {
+      ok = absl::SimpleAtoi(value, &o.vo.mapping.scale_window_iterations);
+    } else if (flag == "--odometry_pose_prior") {
+      // Per-frame odometry pose prior of the tracker (tracker.h), off by default.
+      o.vo.odometry_pose_prior = value == "1" || value == "true";
+    } else if (flag == "--odometry_pose_prior_max_chi2") {
+      ok = absl::SimpleAtod(value, &o.vo.odometry_pose_prior_max_chi2);
     } else if (flag == "--global_ba") {
       // Full BA after a loop correction (loop_closing.h), iterations; 0 = off.
       ok = absl::SimpleAtoi(value, &o.vo.mapping.loop_closing.global_ba_iterations);

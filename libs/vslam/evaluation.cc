@@ -97,10 +97,13 @@ absl::StatusOr<SlamEvalResult> EvaluateOnSimulator(const SimEvalOptions& options
     }
     r.keyframe_frame.push_back(t->keyframe_inserted);
     r.frame_log.push_back(absl::StrFormat(
-        "%d %.3f %s %d %d %d %d %.3f %.3f %d %d %d %s", f.index, f.stamp_s,
+        "%d %.3f %s %d %d %d %d %.3f %.3f %d %d %d %d %.3f %.3f %d %d %.1f %s", f.index, f.stamp_s,
         TrackingStateName(t->state), t->num_tracked, t->num_features, t->keyframe_inserted ? 1 : 0,
         t->mapping.ba.poses, t->mapping.ba.initial_rmse_px, t->mapping.ba.final_rmse_px,
         t->mapping.ba.removed_observations, t->mapping.new_points, t->mapping.culled_points,
+        t->mapping.scale_window.poses, t->mapping.scale_window.initial_rmse_px,
+        t->mapping.scale_window.final_rmse_px, t->mapping.scale_window.removed_observations,
+        t->mapping.scale_window.iterations, t->mapping.scale_window.time_ms,
         t->reason.empty() ? "-" : t->reason));
     ++r.frames;
     r.distance_m = f.distance_m;

@@ -78,7 +78,9 @@ struct SlamEvalResult {
   std::vector<std::string> lost_reasons;  // one per LOST frame
   // One line per frame (diagnostics, eval_main's --dump PREFIX_frames.txt):
   // "index stamp state tracked features keyframe ba_poses ba_rmse0_px
-  // ba_rmse1_px ba_removed new_points culled reason".
+  // ba_rmse1_px ba_removed new_points culled sw_poses sw_rmse0_px sw_rmse1_px
+  // sw_removed sw_iterations sw_ms reason" (sw: the scale window of
+  // local_mapping.h, 0 when it did not run).
   std::vector<std::string> frame_log;
   trajectory_eval::Trajectory estimate, truth;  // OK frames, T_map_camera
   trajectory_eval::Trajectory odometry;         // OK frames, camera from odometry only

@@ -1,6 +1,7 @@
 #include "libs/vslam/local_ba.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <set>
@@ -151,8 +152,12 @@ absl::StatusOr<LocalBaStats> AdjustKeyframes(const PinholeCamera& camera,
   if (problem.observations.empty()) return stats;
   optim::BaOptions bo;
   bo.max_iterations = max_iterations;
+  const auto t0 = std::chrono::steady_clock::now();
   absl::StatusOr<optim::BaSummary> summary = optim::BundleAdjust(problem, bo);
+  stats.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!summary.ok()) return summary.status();
+  stats.iterations = summary->iterations;
   stats.initial_rmse_px = summary->initial_rmse_px;
   stats.final_rmse_px = summary->final_rmse_px;
   for (size_t i = 0; i < pose_kf.size(); ++i)
@@ -169,6 +174,28 @@ absl::StatusOr<LocalBaStats> AdjustKeyframes(const PinholeCamera& camera,
   return stats;
 }
 
+// Keyframes outside `local` that observe its keyframes' points, most shared
+// first, at most `max_fixed`.
+std::vector<int64_t> FixedKeyframes(const std::vector<int64_t>& local, int max_fixed,
+                                    const Map& map) {
+  const std::set<int64_t> local_set(local.begin(), local.end());
+  std::map<int64_t, int> fixed_count;
+  std::set<int64_t> seen;
+  for (int64_t kf : local)
+    for (int64_t pid : map.keyframe(kf)->map_points) {
+      if (pid < 0 || map.point(pid) == nullptr || !seen.insert(pid).second) continue;
+      for (const auto& obs : map.point(pid)->observations)
+        if (!local_set.count(obs.first)) ++fixed_count[obs.first];
+    }
+  std::vector<std::pair<int, int64_t>> fixed_sorted;
+  for (const auto& [id, n] : fixed_count) fixed_sorted.emplace_back(-n, id);
+  std::sort(fixed_sorted.begin(), fixed_sorted.end());
+  if (static_cast<int>(fixed_sorted.size()) > max_fixed) fixed_sorted.resize(max_fixed);
+  std::vector<int64_t> fixed;
+  for (const auto& [neg, kf] : fixed_sorted) fixed.push_back(kf);
+  return fixed;
+}
+
 }  // namespace
 
 absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
@@ -178,25 +205,26 @@ absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int6
   // Local keyframes: the keyframe and its best covisible ones.
   std::vector<int64_t> local = {keyframe_id};
   for (const auto& [id, w] : map->Covisible(keyframe_id, o.window_keyframes - 1)) local.push_back(id);
-  const std::set<int64_t> local_set(local.begin(), local.end());
-  // Fixed keyframes: others that observe the local keyframes' points, most
-  // shared first.
-  std::map<int64_t, int> fixed_count;
-  std::set<int64_t> seen;
-  for (int64_t kf : local)
-    for (int64_t pid : map->keyframe(kf)->map_points) {
-      if (pid < 0 || map->point(pid) == nullptr || !seen.insert(pid).second) continue;
-      for (const auto& obs : map->point(pid)->observations)
-        if (!local_set.count(obs.first)) ++fixed_count[obs.first];
-    }
-  std::vector<std::pair<int, int64_t>> fixed_sorted;
-  for (const auto& [id, n] : fixed_count) fixed_sorted.emplace_back(-n, id);
-  std::sort(fixed_sorted.begin(), fixed_sorted.end());
-  if (static_cast<int>(fixed_sorted.size()) > o.max_fixed_keyframes)
-    fixed_sorted.resize(o.max_fixed_keyframes);
-  std::vector<int64_t> fixed;
-  for (const auto& [neg, kf] : fixed_sorted) fixed.push_back(kf);
-  return AdjustKeyframes(camera, local, fixed, o, o.max_iterations, map);
+  return AdjustKeyframes(camera, local, FixedKeyframes(local, o.max_fixed_keyframes, *map), o,
+                         o.max_iterations, map);
+}
+
+absl::StatusOr<LocalBaStats> WindowBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
+                                                int num_keyframes, const LocalBaOptions& o,
+                                                int max_iterations, Map* map) {
+  if (map->keyframe(keyframe_id) == nullptr)
+    return absl::NotFoundError("window BA: no such keyframe");
+  if (num_keyframes < 2) return absl::InvalidArgumentError("window BA: num_keyframes must be >= 2");
+  if (max_iterations < 1) return absl::InvalidArgumentError("window BA: max_iterations must be >= 1");
+  // Free: the keyframe and the num_keyframes − 1 keyframes before it (by id).
+  std::vector<int64_t> local;
+  const auto& kfs = map->keyframes();
+  for (auto it = kfs.find(keyframe_id);; --it) {
+    local.push_back(it->first);
+    if (static_cast<int>(local.size()) >= num_keyframes || it == kfs.begin()) break;
+  }
+  return AdjustKeyframes(camera, local, FixedKeyframes(local, o.max_fixed_keyframes, *map), o,
+                         max_iterations, map);
 }
 
 absl::StatusOr<LocalBaStats> GlobalBundleAdjust(const PinholeCamera& camera,

@@ -2,7 +2,10 @@
 // signmap::optim::BundleAdjust, Ceres): local BA over a keyframe and its
 // covisible keyframes, ORB-SLAM style. The local keyframes' poses and the
 // points they see are free; the other keyframes that see those points are
-// held fixed (they fix the gauge and the odometry-given metric scale). With
+// held fixed (they fix the gauge and the metric scale: with the 10-keyframe
+// window the odometry edges inside it, σ ~1 % of scale over ~2 m, cannot
+// move the scale the fixed keyframes hold, and the visual scale drifted 1-2 %
+// short on `loop` and office — WindowBundleAdjust below corrects it). With
 // wheel odometry, each keyframe also has a weak absolute prior (its odometry
 // pose) and relative odometry factors to the keyframes before and after it
 // (odometry_edges). After the solve, observations that fail the χ² test are
@@ -82,6 +85,8 @@ struct LocalBaStats {
   int poses = 0, fixed_poses = 0, points = 0, observations = 0;
   int removed_observations = 0;
   double initial_rmse_px = 0, final_rmse_px = 0;
+  int iterations = 0;    // LM iterations over all rounds
+  double time_ms = 0;    // wall time of the solve
 };
 
 // The wheel-odometry increment between two keyframes as a camera motion
@@ -99,6 +104,15 @@ OdometryIncrement OdometryCameraIncrement(const Pose2D& a, const Pose2D& b,
 
 absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
                                                const LocalBaOptions& options, Map* map);
+
+// BA of `keyframe_id` and the num_keyframes − 1 keyframes before it (by id)
+// free, the other keyframes that see their points fixed (at most
+// options.max_fixed_keyframes), with the odometry priors and edges of
+// `options`. Long enough for the wheel odometry's metric scale to outweigh
+// the fixed keyframes' (local_mapping.h, scale window).
+absl::StatusOr<LocalBaStats> WindowBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
+                                                int num_keyframes, const LocalBaOptions& options,
+                                                int max_iterations, Map* map);
 
 // Full BA: every keyframe but the oldest (which holds the gauge) and every
 // point they see, with the same odometry priors and edges as local BA (the

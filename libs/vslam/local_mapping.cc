@@ -88,6 +88,20 @@ LocalMappingStats LocalMapper::ProcessKeyFrame(const PinholeCamera& camera, int6
       stats.ba = *ba;
     }
   }
+  // 5. Scale window (odometry only).
+  kf = map->keyframe(kf_id);
+  if (options.local_ba && options.ba.odometry_edges && options.scale_window_period > 0 &&
+      kf != nullptr && kf->has_odometry_prior &&
+      ++keyframes_since_scale_window >= options.scale_window_period) {
+    keyframes_since_scale_window = 0;
+    absl::StatusOr<LocalBaStats> w =
+        WindowBundleAdjust(camera, kf_id, options.scale_window_keyframes, options.ba,
+                           options.scale_window_iterations, map);
+    if (w.ok()) {
+      stats.scale_window_ran = true;
+      stats.scale_window = *w;
+    }
+  }
   return stats;
 }
 

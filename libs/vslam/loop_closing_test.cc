@@ -202,7 +202,9 @@ TEST(LoopClosingTest, LoopWorldClosesAtTheStart) {
   // edges, the per-frame odometry prior and weak-tracking keyframes
   // (signmap-eval-vslam with this test's camera, 2026-12-13, before the
   // extractor's fallback_ratio change): 0 lost, one loop, keyframe ATE
-  // 0.092 m before, 0.061 m after, odometry 0.401 m.
+  // 0.092 m before, 0.061 m after, odometry 0.401 m. With local mapping's
+  // scale window (2026-12-13, prior off): 0 lost, 0.089 m before, 0.050 m
+  // after, odometry 0.399 m.
   EXPECT_LT((r.loop_truth_a - r.loop_truth_b).norm(), 1.0);
   EXPECT_EQ(r.loops.size(), 1u);
   EXPECT_LT(r.after.ate_m, 0.9 * r.before.ate_m);

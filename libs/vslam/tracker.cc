@@ -56,6 +56,12 @@ absl::Status VisualOdometryOptions::Validate() const {
   if (init_min_points < 0) return absl::InvalidArgumentError("vo: init_min_points must be >= 0");
   if (weak_tracking_points < 0)
     return absl::InvalidArgumentError("vo: weak_tracking_points must be >= 0");
+  if (mapping.scale_window_period < 0)
+    return absl::InvalidArgumentError("vo: mapping.scale_window_period must be >= 0");
+  if (mapping.scale_window_period > 0 &&
+      (mapping.scale_window_keyframes < 2 || mapping.scale_window_iterations < 1))
+    return absl::InvalidArgumentError(
+        "vo: mapping.scale_window_keyframes must be >= 2 and mapping.scale_window_iterations >= 1");
   if (!(odometry_pose_prior_max_chi2 > 0))
     return absl::InvalidArgumentError("vo: odometry_pose_prior_max_chi2 must be > 0");
   if (min_features < 1) return absl::InvalidArgumentError("vo: min_features must be >= 1");

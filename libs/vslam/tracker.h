@@ -112,6 +112,22 @@ struct VisualOdometryOptions {
   // lost 11 frames after the features dropped to 171-250 per frame, closed
   // no loop and ended at 12.1 m keyframe ATE; with it off the same drive
   // loses none and closes the loop (0.190 -> 0.118 m, odometry 0.398 m).
+  // Cause (measured with the scale window on, signmap-eval-vslam --world
+  // loop --laps 2 --distance_m 76 --speed_m_s 1 --half_resolution 1
+  // --num_features 600 --loop_closing 1 --odometry_pose_prior 1): the prior
+  // is over-confident against the visual pose. Its chi² against the
+  // visual-only pose of the same frame averaged 12.7 over the first 357
+  // frames (6 dof: 6 expected), 86 frames above the 95 % gate 12.59, 5 above
+  // 100; in the low-texture stretch before the loss (frames 340-361) up to
+  // 246, the disagreement lying along the monocular yaw/lateral ambiguity
+  // (rotation about camera y 0.005-0.08 rad with camera-x translation
+  // 0.02-0.07 m), while the wheels' own per-frame heading error there is
+  // <= 0.004 rad. With the gate at 100 these priors are all used and pull
+  // the pose off the points: tracked points 143 -> 51 over frames 350-361
+  // (without the prior 138 -> 68), fewer new points, 0 matches at frame 362,
+  // 33 LOST frames and a reset. With odometry_pose_prior_max_chi2 = 12.59 the
+  // drive loses no frame and closes the loop, but its frame ATE is 0.165 m
+  // against 0.095 m without the prior, so the prior stays off.
   bool odometry_pose_prior = false;
   double odometry_pose_prior_max_chi2 = 100.0;
 

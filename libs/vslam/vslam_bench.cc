@@ -18,7 +18,8 @@
 //
 //   vslam_bench [--benchmark_filter=...]   (env VSLAM_BENCH_FRAMES, default 200;
 //   VSLAM_BENCH_ODOMETRY_EDGES=0 turns local BA's odometry edges off, for
-//   comparing their cost)
+//   comparing their cost; VSLAM_BENCH_SCALE_WINDOW_PERIOD=0 turns local
+//   mapping's scale window off)
 #include <benchmark/benchmark.h>
 #include <time.h>
 
@@ -85,6 +86,8 @@ void BM_TrackSequence(benchmark::State& state) {
   o.keyframes.rotation_aware = state.range(0) != 0;
   if (const char* e = std::getenv("VSLAM_BENCH_ODOMETRY_EDGES"))
     o.mapping.ba.odometry_edges = std::atoi(e) != 0;
+  if (const char* e = std::getenv("VSLAM_BENCH_SCALE_WINDOW_PERIOD"))
+    o.mapping.scale_window_period = std::max(0, std::atoi(e));
   std::vector<double> all, no_kf, kf;
   int lost = 0, keyframes = 0;
   for (auto _ : state) {
