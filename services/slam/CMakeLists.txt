@@ -93,3 +93,15 @@ signmap_cc_test(
        signmap::laser_test_util opencv_imgcodecs opencv_imgproc
   LABELS integration
 )
+
+# Visual loop closing through the service on the `loop` world: a MAPPING
+# session reports the loop closure and stores the corrected visual map
+# (scored against the simulator's truth); a LOCALIZATION session on that map
+# never closes a loop and leaves the stored map byte-identical.
+signmap_cc_test(
+  NAME slam_service_loop_test
+  SRCS slam_service_loop_test.cc
+  DEPS signmap::slam_service_lib signmap::map_service_lib signmap::server_runtime_testing
+       signmap::laser_test_util signmap::vslam_sim opencv_imgcodecs opencv_imgproc
+  LABELS integration
+)

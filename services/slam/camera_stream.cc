@@ -73,11 +73,14 @@ absl::StatusOr<std::unique_ptr<CameraStream>> CameraStream::Create(
   }
   options.intrinsics = camera.intrinsics;
   options.T_base_camera = camera.T_base_camera;
+  // Loop detection queries the keyframe database: no vocabulary, no loops.
+  options.mapping.loop_closing.enabled &= vocabulary != nullptr;
   options.vocabulary = std::move(vocabulary);
   options.vocabulary_path.clear();
   options.localization_only = false;
   std::unique_ptr<CameraStream> s(new CameraStream());
   s->camera_ = camera;
+  s->loop_closing_enabled_ = options.mapping.loop_closing.enabled;
   s->next_point_id_ = first_map_point_id;
   absl::StatusOr<vslam::PinholeCamera> pinhole = vslam::PinholeCamera::Create(camera.intrinsics);
   if (!pinhole.ok()) return pinhole.status();
@@ -117,6 +120,9 @@ absl::StatusOr<std::unique_ptr<CameraStream>> CameraStream::CreateLocalization(
   options.vocabulary = std::move(vocabulary);
   options.vocabulary_path.clear();
   options.localization_only = true;
+  // The stored map must not change (localization-only mode makes no
+  // keyframes, so no loop would be checked anyway).
+  options.mapping.loop_closing.enabled = false;
   std::unique_ptr<CameraStream> s(new CameraStream());
   s->camera_ = camera;
   s->pinhole_ = *pinhole;
@@ -149,6 +155,33 @@ absl::StatusOr<std::unique_ptr<CameraStream>> CameraStream::CreateLocalization(
 int64_t CameraStream::SessionKeyframeId(int64_t vslam_id) const {
   auto it = keyframe_ids_.find(vslam_id);
   return it == keyframe_ids_.end() ? 0 : it->second;
+}
+
+LoopClosure CameraStream::ToLoopClosure(const vslam::LoopClosureEvent& ev) const {
+  LoopClosure c;
+  c.keyframe_id = SessionKeyframeId(ev.keyframe_id);
+  c.loop_keyframe_id = SessionKeyframeId(ev.loop_keyframe_id);
+  const auto stamp_ns = [this](const vslam::KeyFrame* kf) {
+    return kf == nullptr ? int64_t{0}
+                         : t0_ns_ + static_cast<int64_t>(std::llround(kf->stamp_s * 1e9));
+  };
+  const vslam::Map& map = vo_->map();
+  c.stamp_ns = stamp_ns(map.keyframe(ev.keyframe_id));
+  c.loop_keyframe_stamp_ns = stamp_ns(map.keyframe(ev.loop_keyframe_id));
+  // The tracker's correction is T_vmap_new_vmap_old; in `map` it is the
+  // same motion conjugated by the fixed T_map_vmap.
+  const Eigen::Isometry3d& C = ev.correction_stats.correction;
+  c.correction = *T_map_vmap_ * C * T_map_vmap_->inverse();
+  if (const vslam::KeyFrame* kf = map.keyframe(ev.keyframe_id); kf != nullptr) {
+    const Eigen::Vector3d p = (*T_map_vmap_ * kf->T_cw.inverse()).translation();
+    c.correction_m = (p - c.correction.inverse() * p).norm();
+  }
+  c.correction_deg = Eigen::AngleAxisd(c.correction.linear()).angle() * 180.0 / M_PI;
+  c.inliers = ev.inliers;
+  c.bow_score = ev.bow_score;
+  c.fused_points = ev.correction_stats.fused_points;
+  c.graph_keyframes = ev.correction_stats.graph_nodes;
+  return c;
 }
 
 absl::StatusOr<CameraOutcome> CameraStream::Track(
@@ -206,6 +239,11 @@ absl::StatusOr<CameraOutcome> CameraStream::Track(
   }
   if (r->relocalized_keyframe_id >= 0) {
     out.relocalized_keyframe_id = SessionKeyframeId(r->relocalized_keyframe_id);
+  }
+  // After the id assignment: the loop's new keyframe is this frame's.
+  if (r->keyframe_inserted && r->mapping.loop.closed) {
+    out.loop_closure = ToLoopClosure(r->mapping.loop);
+    ++loop_closure_count_;
   }
   out.map_point_count = static_cast<int64_t>(vo_->map().num_points());
   out.keyframe_count = static_cast<int64_t>(vo_->map().num_keyframes());

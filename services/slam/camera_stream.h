@@ -24,7 +24,13 @@
 // mode: `vmap` is then `map` itself (T_map_vmap = identity), the session's
 // ids are the stored ids, the odometry only predicts motion between frames
 // (its frame is unknown: the first poses come from relocalization), and
-// nothing is added to or changed in the map.
+// nothing is added to or changed in the map (loop closing is off).
+//
+// Loop closing (MAPPING, with a vocabulary and
+// options.mapping.loop_closing.enabled): when a new keyframe closes a loop,
+// the tracker corrects its map (keyframe poses, points) in place; Track
+// reports it (CameraOutcome::loop_closure), and Export / RecognizePlace use
+// the corrected poses. The trajectory keeps the poses as reported.
 //
 // Not thread-safe: SlamSession serialises the calls (its camera mutex).
 #pragma once
@@ -72,6 +78,23 @@ struct VisualKeyframeCreated {
   vslam::KeyframeReason reason = vslam::KeyframeReason::kNone;  // otherwise
 };
 
+// A loop the visual SLAM closed (vslam::LoopClosureEvent in the session's
+// ids and frame). The visual map has been corrected when this is reported.
+struct LoopClosure {
+  int64_t keyframe_id = 0;       // the new keyframe (session id)
+  int64_t loop_keyframe_id = 0;  // the older keyframe it matched (session id)
+  int64_t stamp_ns = 0, loop_keyframe_stamp_ns = 0;
+  // T_map_new_map_old of keyframe_id (its T_map_camera after = correction ·
+  // before), in `map` [m].
+  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
+  double correction_m = 0.0;    // displacement of keyframe_id's camera centre [m]
+  double correction_deg = 0.0;  // rotation angle of `correction` [deg]
+  int inliers = 0;
+  double bow_score = 0.0;  // L1, [0, 1]
+  int fused_points = 0;
+  int graph_keyframes = 0;  // keyframes in the pose graph
+};
+
 struct CameraOutcome {
   int64_t stamp_ns = 0;
   CameraState state = CameraState::kInitializing;
@@ -84,7 +107,8 @@ struct CameraOutcome {
   int tracked_point_count = 0;
   int64_t map_point_count = 0;  // in the visual map after the frame
   int64_t keyframe_count = 0;
-  int64_t relocalized_keyframe_id = 0;  // session id; 0 = none
+  int64_t relocalized_keyframe_id = 0;      // session id; 0 = none
+  std::optional<LoopClosure> loop_closure;  // the frame's keyframe closed a loop
 };
 
 struct CameraTrajectoryEntry {
@@ -141,7 +165,10 @@ class CameraStream {
  public:
   // `options` are the tracker's settings; intrinsics, T_base_camera and the
   // vocabulary (may be null: no BoW, no place recognition) are set here.
-  // `first_map_point_id` > 0. INVALID_ARGUMENT for a bad camera or options.
+  // Loop closing follows options.mapping.loop_closing.enabled, but runs only
+  // with a vocabulary (it queries the keyframe database): without one it is
+  // switched off. `first_map_point_id` > 0. INVALID_ARGUMENT for a bad
+  // camera or options.
   static absl::StatusOr<std::unique_ptr<CameraStream>> Create(
       const CameraGeometry& camera, vslam::VisualOdometryOptions options,
       std::shared_ptr<const bow::Vocabulary> vocabulary, int64_t first_map_point_id);
@@ -193,11 +220,16 @@ class CameraStream {
   size_t num_points() const { return vo_->map().num_points(); }
   int64_t stored_keyframe_count() const { return static_cast<int64_t>(stored_keyframes_.size()); }
   int64_t stored_point_count() const { return static_cast<int64_t>(stored_points_.size()); }
+  // Loops closed so far (0 in localization or with loop closing off).
+  int64_t loop_closure_count() const { return loop_closure_count_; }
+  bool loop_closing_enabled() const { return loop_closing_enabled_; }
   const CameraGeometry& camera() const { return camera_; }
 
  private:
   CameraStream() = default;
   int64_t SessionKeyframeId(int64_t vslam_id) const;  // 0 when unknown
+  // The tracker's closed-loop event in session ids and `map`.
+  LoopClosure ToLoopClosure(const vslam::LoopClosureEvent& event) const;
 
   CameraGeometry camera_;
   std::unique_ptr<vslam::VisualOdometry> vo_;
@@ -215,6 +247,8 @@ class CameraStream {
   int64_t next_point_id_ = 1;
   std::set<int64_t> stored_keyframes_, stored_points_;  // session ids
   int64_t tracked_count_ = 0;
+  bool loop_closing_enabled_ = false;
+  int64_t loop_closure_count_ = 0;
   CameraState state_ = CameraState::kInitializing;
   std::string reason_ = "waiting for the first camera frame";
 };

@@ -248,6 +248,21 @@ void CameraOutcomeToProto(const CameraOutcome& o, v1::CameraResult* out) {
   out->set_map_point_count(o.map_point_count);
   out->set_keyframe_count(o.keyframe_count);
   out->set_relocalized_keyframe_id(o.relocalized_keyframe_id);
+  if (o.loop_closure) {
+    const LoopClosure& c = *o.loop_closure;
+    v1::LoopClosureEvent* e = out->mutable_loop_closure();
+    e->set_keyframe_id(c.keyframe_id);
+    e->set_loop_keyframe_id(c.loop_keyframe_id);
+    *e->mutable_stamp() = StampToProto(c.stamp_ns);
+    *e->mutable_loop_keyframe_stamp() = StampToProto(c.loop_keyframe_stamp_ns);
+    Pose3ToProto(c.correction, e->mutable_correction());
+    e->set_correction_m(c.correction_m);
+    e->set_correction_deg(c.correction_deg);
+    e->set_inlier_count(c.inliers);
+    e->set_bow_score(c.bow_score);
+    e->set_fused_point_count(c.fused_points);
+    e->set_corrected_keyframe_count(c.graph_keyframes);
+  }
 }
 
 void ScanOutcomeToProto(const ScanOutcome& o, v1::ScanResult* out) {
@@ -329,6 +344,7 @@ void SessionStateToProto(const SessionState& s, v1::Session* out) {
     out->set_map_point_count(s.map_point_count);
     out->set_stored_visual_keyframe_count(s.stored_visual_keyframe_count);
     out->set_stored_map_point_count(s.stored_map_point_count);
+    out->set_loop_closure_count(s.loop_closure_count);
   }
 }
 

@@ -64,6 +64,10 @@ int main(int argc, char** argv) {
                   "then FAILED_PRECONDITION).");
   flags.AddBool("rotation_aware_keyframes", &options.session.visual.keyframes.rotation_aware,
                 "Camera: paper 002's rotation-aware keyframe insertion.");
+  flags.AddBool("camera_loop_closing", &options.session.camera_loop_closing,
+                "Camera MAPPING sessions: close visual loops (BoW detection, SE(3) pose-graph "
+                "correction of the visual map before it is stored). Needs --vocabulary_path; "
+                "LOCALIZATION never closes loops.");
   flags.AddString("port_file", &port_file, "If set, the bound gRPC port is written here.");
   const absl::Status parsed = flags.Parse(argc, argv);
   if (flags.help_requested()) {

@@ -6,6 +6,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/time/clock.h"
 #include "services/slam/camera_image.h"
 #include "services/slam/conversions.h"
@@ -445,6 +446,15 @@ grpc::Status SlamServiceImpl::Track(
       absl::StatusOr<CameraOutcome> outcome = HandleCameraFrame(session.get(), request.camera_frame());
       if (outcome.ok()) {
         CameraOutcomeToProto(*outcome, response.mutable_camera_result());
+        if (outcome->loop_closure) {
+          const LoopClosure& c = *outcome->loop_closure;
+          logger_->Info("visual loop closed",
+                        {{"session", session->config().session_id},
+                         {"keyframe", absl::StrCat(c.keyframe_id)},
+                         {"loop_keyframe", absl::StrCat(c.loop_keyframe_id)},
+                         {"correction_m", absl::StrFormat("%.3f", c.correction_m)},
+                         {"correction_deg", absl::StrFormat("%.2f", c.correction_deg)}});
+        }
       } else {
         reject(outcome.status());
       }

@@ -208,4 +208,20 @@ TEST(SlamServiceBinaryTest, DocumentedBufCurlCallsWork) {
   RemoveTree(dir);
 }
 
+// A bad value of --camera_loop_closing (or its environment mirror) stops the
+// server at start with exit code 1 and a message naming the flag.
+TEST(SlamServiceBinaryTest, BadCameraLoopClosingValueExitsNamingTheFlag) {
+  const std::string binary = SIGNMAP_SLAM_SERVICE_BINARY;
+  auto r = RunCommand(binary + " --listen_address=127.0.0.1:0 --camera_loop_closing=maybe 2>&1");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("\"maybe\" is not a valid bool value for --camera_loop_closing"));
+  r = RunCommand("SIGNMAP_CAMERA_LOOP_CLOSING=sometimes " + binary +
+                 " --listen_address=127.0.0.1:0 2>&1");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("environment SIGNMAP_CAMERA_LOOP_CLOSING: \"sometimes\""));
+  r = RunCommand(binary + " --help 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("camera_loop_closing"));
+}
+
 }  // namespace

@@ -183,6 +183,9 @@ TEST_F(SlamServiceCameraTest, CameraLaserOdometryStreamOnHotel5MatchesTheTruth) 
   const v1::Session before = GetSession("sessions/hotel-camera");
   EXPECT_EQ(before.camera_frame_count(), static_cast<int64_t>(samples.size()));
   EXPECT_GT(before.map_point_count(), 200);
+  // Loop closing is on (the default) and the server has a vocabulary, but
+  // this 9 m corridor drive never revisits a place: no (false) loop.
+  EXPECT_EQ(before.loop_closure_count(), 0);
   v1::DeleteSessionResponse deleted;
   {
     v1::DeleteSessionRequest request;

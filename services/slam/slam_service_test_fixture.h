@@ -52,6 +52,7 @@ class SlamServiceTest : public ::testing::Test {
     SlamServiceOptions slam_options;
     slam_options.persist_every_scans = 400;
     slam_options.session.visual.vocabulary = vocabulary_;
+    TuneSlamOptions(&slam_options);
     service_ = std::make_unique<SlamServiceImpl>(map_client_.get(), &log_, slam_options);
     host_ = std::make_unique<runtime::ServiceHost>(options, &log_);
     host_->AddService(service_.get(), v1::SlamService::service_full_name());
@@ -219,6 +220,10 @@ class SlamServiceTest : public ::testing::Test {
     EXPECT_TRUE(stub_->GetSession(&context, request, &response).ok());
     return response.session();
   }
+
+  // A derived fixture's changes to the slam-service's options (called in
+  // SetUp, after the defaults above are filled in).
+  virtual void TuneSlamOptions(SlamServiceOptions*) {}
 
   // Set before SetUp (e.g. in a derived fixture's constructor) to give the
   // service a BoW vocabulary.

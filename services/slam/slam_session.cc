@@ -138,7 +138,9 @@ absl::Status SlamSession::Init(int64_t first_keyframe_id, int64_t first_map_poin
       camera = CameraStream::CreateLocalization(*config_.camera, options_.visual,
                                                 options_.visual.vocabulary, *visual_map);
     } else {
-      camera = CameraStream::Create(*config_.camera, options_.visual, options_.visual.vocabulary,
+      vslam::VisualOdometryOptions visual = options_.visual;
+      visual.mapping.loop_closing.enabled = options_.camera_loop_closing;
+      camera = CameraStream::Create(*config_.camera, visual, options_.visual.vocabulary,
                                     first_map_point_id);
     }
     if (!camera.ok()) return camera.status();
@@ -433,6 +435,7 @@ SessionState SlamSession::State() const {
   s.map_point_count = camera_snapshot_.points;
   s.stored_visual_keyframe_count = camera_snapshot_.stored_keyframes;
   s.stored_map_point_count = camera_snapshot_.stored_points;
+  s.loop_closure_count = camera_snapshot_.loop_closures;
   return s;
 }
 

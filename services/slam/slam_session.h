@@ -109,6 +109,13 @@ struct SessionOptions {
   // come from the session's camera; `visual.vocabulary` (shared, may be
   // null) enables BoW keyframes, relocalization and place recognition.
   vslam::VisualOdometryOptions visual;
+  // MAPPING sessions with a camera: close loops (vslam loop_closing.h: BoW
+  // detection, SE(3) verification, pose-graph correction of the visual
+  // map). Needs `visual.vocabulary` (without one it is off). This replaces
+  // visual.mapping.loop_closing.enabled; LOCALIZATION never closes loops
+  // (it must not change the stored map). On by default: a robot mapping a
+  // loop otherwise stores the drifted map.
+  bool camera_loop_closing = true;
   absl::Status Validate() const;
 };
 
@@ -173,6 +180,7 @@ struct SessionState {
   std::optional<Eigen::Isometry3d> T_map_camera;  // latest
   int64_t visual_keyframe_count = 0, map_point_count = 0;
   int64_t stored_visual_keyframe_count = 0, stored_map_point_count = 0;
+  int64_t loop_closure_count = 0;  // loops the visual SLAM closed
 };
 
 // What a MAPPING session has not stored in map-service yet.
@@ -293,6 +301,7 @@ class SlamSession {
     std::string reason = "waiting for the first camera frame";
     std::optional<Eigen::Isometry3d> T_map_camera;
     int64_t keyframes = 0, points = 0, stored_keyframes = 0, stored_points = 0;
+    int64_t loop_closures = 0;
   };
   CameraSnapshot camera_snapshot_ ABSL_GUARDED_BY(mu_);
   void UpdateCameraSnapshot() ABSL_EXCLUSIVE_LOCKS_REQUIRED(cam_mu_, mu_);

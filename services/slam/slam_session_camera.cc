@@ -17,6 +17,7 @@ void SlamSession::UpdateCameraSnapshot() {
   c.points = static_cast<int64_t>(camera_->num_points());
   c.stored_keyframes = camera_->stored_keyframe_count();
   c.stored_points = camera_->stored_point_count();
+  c.loop_closures = camera_->loop_closure_count();
 }
 
 absl::StatusOr<CameraOutcome> SlamSession::AddCameraFrame(int64_t stamp_ns, const cv::Mat& grey) {

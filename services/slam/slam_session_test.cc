@@ -1,7 +1,8 @@
 // SlamSession without gRPC: the odometry prior at a scan's stamp
 // (interpolation, extrapolation with the twist, limits), input checks that
 // leave the state unchanged, keyframe spacing on a hotel5 drive, and the
-// refusals of camera localization without a usable stored visual map.
+// refusals of camera localization without a usable stored visual map, and
+// when a camera stream closes loops.
 #include "services/slam/slam_session.h"
 
 #include <gmock/gmock.h>
@@ -200,6 +201,41 @@ TEST_F(SlamSessionTest, CameraLocalizationRefusesAMissingOrUnusableVisualMap) {
   const absl::Status laser_only =
       SlamSession::CreateLocalization(config, {}, grid, 1, nullptr).status();
   EXPECT_TRUE(laser_only.ok()) << laser_only;
+}
+
+// Loop closing runs in a camera MAPPING stream only when the option asks
+// for it and there is a vocabulary (detection queries the keyframe
+// database); a LOCALIZATION stream never closes loops, whatever the option.
+TEST(CameraStreamTest, LoopClosingNeedsTheOptionAndAVocabularyAndIsOffInLocalization) {
+  absl::StatusOr<std::string> path = vslam::SimVocabularyPath(SIGNMAP_SOURCE_DIR);
+  if (!path.ok()) GTEST_SKIP() << "no simulator vocabulary (SIGNMAP_SOURCE_DIR): " << path.status();
+  const std::shared_ptr<const bow::Vocabulary> vocabulary =
+      vslam::LoadVocabularyFile(*path).value();
+  CameraGeometry camera;
+  camera.intrinsics = {320, 240, 262.5, 262.5, 159.5, 119.5};
+  vslam::VisualOdometryOptions on;
+  on.mapping.loop_closing.enabled = true;
+  vslam::VisualOdometryOptions off = on;
+  off.mapping.loop_closing.enabled = false;
+  EXPECT_TRUE(CameraStream::Create(camera, on, vocabulary, 1).value()->loop_closing_enabled());
+  EXPECT_FALSE(CameraStream::Create(camera, on, nullptr, 1).value()->loop_closing_enabled());
+  EXPECT_FALSE(CameraStream::Create(camera, off, vocabulary, 1).value()->loop_closing_enabled());
+  // A stored map of one keyframe with three features and no points.
+  vslam::MapData data;
+  vslam::StoredKeyFrame kf;
+  kf.id = 4;
+  for (int i = 0; i < 3; ++i) kf.keypoints.emplace_back(100.0f + 10 * i, 200.0f, 31.0f, 0.0f, 0, 0);
+  kf.descriptors = cv::Mat(3, 32, CV_8UC1, cv::Scalar(7));
+  kf.map_points = {-1, -1, -1};
+  data.keyframes.push_back(kf);
+  absl::StatusOr<std::unique_ptr<CameraStream>> localization =
+      CameraStream::CreateLocalization(camera, on, vocabulary, data);
+  ASSERT_TRUE(localization.ok()) << localization.status();
+  EXPECT_FALSE((*localization)->loop_closing_enabled());
+  EXPECT_EQ((*localization)->loop_closure_count(), 0);
+  // The default of the server flag --camera_loop_closing (SessionOptions).
+  SessionOptions options;
+  EXPECT_TRUE(options.camera_loop_closing);
 }
 
 }  // namespace
