@@ -146,3 +146,11 @@ signmap_cc_binary(
   SRCS ocr_rec_probe.cc
   DEPS signmap::ocr_pipeline signmap::eval opencv_imgcodecs
 )
+
+# Developer probe for detection misses on the evaluation's door-area frames:
+# first-pass boxes, doorplate and light-plate cues, ink lines, final boxes.
+signmap_cc_binary(
+  NAME plate_cue_probe
+  SRCS plate_cue_probe.cc
+  DEPS signmap::ocr signmap::eval opencv_imgcodecs
+)

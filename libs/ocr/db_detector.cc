@@ -129,6 +129,12 @@ absl::Status DbSecondLookOptions::Validate() const {
   if (ink_fallback_max_plate_height_px > 0.0f) {
     if (absl::Status s = plate_ink.Validate(); !s.ok()) return bad("plate_ink:", s.message());
   }
+  if (!(ink_fallback_min_rectangularity >= 0.0f && ink_fallback_min_rectangularity <= 1.0f)) {
+    return bad("ink_fallback_min_rectangularity", "must be in [0, 1]");
+  }
+  if (!(ink_fallback_max_chroma >= 0.0 && ink_fallback_max_chroma <= 255.0)) {
+    return bad("ink_fallback_max_chroma", "must be in [0, 255]");
+  }
   if (plate_cues) {
     if (absl::Status s = doorplate.Validate(); !s.ok()) {
       return bad("doorplate:", s.message());
@@ -402,7 +408,7 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
         repeated |= (other & box).area() > 0.8f * std::min(other.area(), box.area());
       }
       if (repeated) continue;
-      cues.push_back({box, false, look.plate_min_text_width_fraction, true, p.quad_px});
+      cues.push_back({box, false, look.plate_min_text_width_fraction, true, p.quad_px, p.score});
       plate_cues_end = cues.size();
     }
   }
@@ -436,8 +442,11 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
   }
   const std::vector<cv::Rect> windows = SecondLookWindows(cues, *found, frame.size(), look);
   if (windows.empty()) {
+    // No doorplate cue was looked at: only light plates remain, on a frame
+    // without boxes.
     if (found->empty() && look.ink_fallback_max_plate_height_px > 0.0f) {
       RETURN_IF_ERROR(PlateInkFallback(frame, cues, windows, found));
+      SortReadingOrder(found);
     }
     return absl::OkStatus();
   }
@@ -475,7 +484,8 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
     if (!replaced[i]) merged.push_back((*found)[i]);
   }
   merged.insert(merged.end(), added.begin(), added.end());
-  if (merged.empty() && look.ink_fallback_max_plate_height_px > 0.0f) {
+  if (look.ink_fallback_max_plate_height_px > 0.0f &&
+      (merged.empty() || look.ink_fallback_beside_boxes)) {
     RETURN_IF_ERROR(PlateInkFallback(frame, cues, windows, &merged));
   }
   SortReadingOrder(&merged);
@@ -488,6 +498,14 @@ absl::Status DbDetector::PlateInkFallback(const cv::Mat& frame,
                                           const std::vector<cv::Rect>& windows,
                                           std::vector<TextRegion>* found) const {
   const DbSecondLookOptions& look = options_.second_look;
+  const bool has_boxes = !found->empty();
+  // A box of `found` on the plate (overlap over the smaller box).
+  const auto overlapped = [&](const cv::Rect2f& plate) {
+    return std::any_of(found->begin(), found->end(), [&](const TextRegion& r) {
+      const cv::Rect2f b = BoundingBox(r);
+      return (b & plate).area() > 0.2f * std::min(b.area(), plate.area());
+    });
+  };
   // Candidate plates in order: doorplate cues DB looked at in a window,
   // then light plates (FindLightPlates) that are no doorplate cue.
   std::vector<std::array<cv::Point2f, 4>> plates;
@@ -495,14 +513,20 @@ absl::Status DbDetector::PlateInkFallback(const cv::Mat& frame,
   for (const SecondLookCue& c : cues) {
     if (!c.is_plate) continue;
     doorplate_boxes.push_back(c.box_px);
+    if (c.plate_rectangularity < look.ink_fallback_min_rectangularity) continue;
     const cv::Point2f centre(c.box_px.x + c.box_px.width / 2, c.box_px.y + c.box_px.height / 2);
     const bool looked = std::any_of(windows.begin(), windows.end(), [&](const cv::Rect& w) {
       return cv::Rect2f(w).contains(centre);
     });
-    if (looked) plates.push_back(c.plate_quad);
+    if (!looked || overlapped(c.box_px)) continue;
+    if (look.ink_fallback_max_chroma < 255.0 &&
+        QuadChroma(frame, c.plate_quad) > look.ink_fallback_max_chroma) {
+      continue;  // a coloured quad: no white doorplate
+    }
+    plates.push_back(c.plate_quad);
   }
   // A frame with a side under 16 px (FindLightPlates' minimum) has no light plates.
-  if (look.light_plate_cues && std::min(frame.rows, frame.cols) >= 16) {
+  if (!has_boxes && look.light_plate_cues && std::min(frame.rows, frame.cols) >= 16) {
     ASSIGN_OR_RETURN(std::vector<TextRegion> lights, FindLightPlates(frame, look.light_plate));
     std::stable_sort(lights.begin(), lights.end(),
                      [](const TextRegion& a, const TextRegion& b) { return a.score > b.score; });

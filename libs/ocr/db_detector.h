@@ -98,17 +98,34 @@ struct DbSecondLookOptions {
   // blurred number short: "51" of "515"); the second-look boxes then
   // replace the first-pass boxes inside the plate. 0 disables.
   float plate_min_text_width_fraction = 0.65f;  // [0, 1]
-  // The ink fallback, a last resort for a frame with no box at all after the
+  // The ink fallback, a last resort for a plate left without a box after the
   // second look (DB sees no text on a far, blurred plate even upscaled):
   // the ink lines (PlateInkLines) of one plate become its boxes, from the
   // image alone (score = their ink fraction). Candidate plates, in order: the
-  // doorplate cues the second look had a window on, then — when
-  // light_plate_cues — light rectangles holding an ink line
-  // (FindLightPlates), which survive the horizontal motion blur that erases
-  // a far plate's side borders. Only plates at most
+  // doorplate cues the second look had a window on and no box overlaps,
+  // then — on a frame without boxes, when light_plate_cues — light
+  // rectangles holding an ink line (FindLightPlates), which survive the
+  // horizontal motion blur that erases a far plate's side borders. Only
+  // plates at most
   // ink_fallback_max_plate_height_px high in the frame (near plates are DB's
   // own work); 0 disables the fallback.
   float ink_fallback_max_plate_height_px = 80.0f;  // >= 0
+  // The fallback also runs on a frame that HAS boxes (elsewhere: a notice
+  // board, a door window), but there only on doorplate cues the second look
+  // had a window on, found no text in, and that no box overlaps (by more
+  // than 0.2 of the smaller box): a far plate DB sees no text on is no less
+  // missed when the frame holds other text. Light plates (a weaker cue) are
+  // used on frames without boxes only.
+  bool ink_fallback_beside_boxes = true;
+  // Doorplate cues read by the fallback must fill at least this fraction of
+  // their minimum-area rectangle (DoorplateDetector's score; simulator
+  // plates 0.84-0.98 even 35 degrees off-axis, a ragged real-photo
+  // contour 0.57). 0 disables.
+  float ink_fallback_min_rectangularity = 0.75f;  // [0, 1]
+  // ... and be white or grey: mean chroma inside the quad (QuadChroma) at
+  // most this (simulator plates 0.8-3.7; coloured quads on ICDAR 2015
+  // photos, 15-24, gave false lines). 255 disables.
+  double ink_fallback_max_chroma = 10.0;  // [0, 255]
   bool light_plate_cues = true;
   LightPlateOptions light_plate;
   PlateInkOptions plate_ink;
@@ -171,6 +188,7 @@ struct SecondLookCue {
   // frame px): the ink fallback may read it.
   bool is_plate = false;
   std::array<cv::Point2f, 4> plate_quad{};
+  float plate_rectangularity = 0.0f;  // DoorplateDetector's score, [0, 1]
 };
 
 // The second-look windows of a frame (see DbSecondLookOptions), in frame
@@ -227,10 +245,10 @@ class DbDetector final : public TextDetector {
   absl::Status SecondLook(const cv::Mat& frame, const cv::Mat& prob, cv::Point2f scale,
                           std::vector<TextRegion>* found) const;
 
-  // The ink fallback (DbSecondLookOptions::ink_fallback_max_plate_height_px)
-  // on a frame without any box: appends to `found` the ink lines of the
-  // first candidate plate (doorplate cues that got one of `windows`, then
-  // light plates) that holds any.
+  // The ink fallback (DbSecondLookOptions::ink_fallback_max_plate_height_px):
+  // appends to `found` the ink lines of the first candidate plate that holds
+  // any — doorplate cues that got one of `windows` and that no region of
+  // `found` overlaps, then (only when `found` is empty) light plates.
   absl::Status PlateInkFallback(const cv::Mat& frame, const std::vector<SecondLookCue>& cues,
                                 const std::vector<cv::Rect>& windows,
                                 std::vector<TextRegion>* found) const;

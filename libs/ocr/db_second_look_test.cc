@@ -51,6 +51,27 @@ class DbSecondLookFramesTest : public ::testing::Test {
     return d;
   }
 
+  // The service's detector as it was before the ink fallback ran beside
+  // other boxes and before the light-plate spur opening and the
+  // rectangularity and chroma checks of fallback plates.
+  static const DbDetector* BeforeFallbackBesideBoxes() {
+    static const DbDetector* d = [] {
+      DbDetectorOptions o;
+      o.input_width_px = 480;
+      o.input_height_px = 352;
+      o.second_look.ink_fallback_beside_boxes = false;
+      o.second_look.ink_fallback_min_rectangularity = 0.0f;
+      o.second_look.ink_fallback_max_chroma = 255.0;
+      o.second_look.light_plate.spur_px = 1;
+      o.second_look.light_plate.max_chroma = 255.0;
+      absl::StatusOr<std::unique_ptr<DbDetector>> made = DbDetector::Create(
+          JoinModelPath(ResolveModelDir(), kPpocrDetModelFile), o);
+      EXPECT_TRUE(made.ok()) << made.status() << " (run scripts/setup.sh)";
+      return made.ok() ? made->release() : nullptr;
+    }();
+    return d;
+  }
+
   static std::unique_ptr<DbDetector> MakeDetector(bool former_cues, bool blur_cues = true) {
     DbDetectorOptions o;
     o.input_width_px = 480;
@@ -192,11 +213,13 @@ cv::Rect PaintOverPlate(eval::DoorFrame* f) {
 // Frames with their plate painted over in the wall's colour: no cue fires
 // on the wall, and no box appears where the plate was. Seed 2 frame 34 (a
 // plate the doorplate filter finds), seed 1 frames 326 (a light-plate cue)
-// and 96 (the ink fallback).
+// and 96 (the ink fallback), seed 3 frames 28 and 52 (the ink fallback
+// beside other boxes) and 302 (a light plate with wall specks above it).
 TEST_F(DbSecondLookFramesTest, AFrameWithoutItsPlateGainsNoBox) {
   const DbDetector* now = Detector(/*former_cues=*/false);
   ASSERT_TRUE(now);
-  for (const auto& [seed, index] : {std::pair(2, 34), std::pair(1, 326), std::pair(1, 96)}) {
+  for (const auto& [seed, index] : {std::pair(2, 34), std::pair(1, 326), std::pair(1, 96),
+                                    std::pair(3, 28), std::pair(3, 52), std::pair(3, 302)}) {
     eval::DoorFrame f = Frame(seed, index);
     const cv::Rect grown = PaintOverPlate(&f);
     absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
@@ -254,9 +277,69 @@ TEST_F(DbSecondLookFramesTest, InkFallbackReadsFarPlatesDbSeesNoTextOn) {
     const int k = BestOnLine(*after, f, &iou);
     ASSERT_GE(k, 0) << "frame " << index << ": no box on the plate's number";
     EXPECT_GE(iou, 0.3) << "frame " << index;
-    if (index == 96) EXPECT_EQ(ReadDigits(f, (*after)[k]), number) << "frame " << index;
+    if (index == 96) {
+      EXPECT_EQ(ReadDigits(f, (*after)[k]), number) << "frame " << index;
+    }
     EXPECT_LE(after->size(), before->size() + 1) << "frame " << index;
   }
+}
+
+// Seed 3, frames 28 and 52: hotel5 plates 515 and 527, hard, 1.50 and
+// 1.58 m away. The doorplate filter finds the plate, DB sees no text on it
+// (first pass or second look), and the frame has another box — a notice
+// board (28), a door's window (52) — so the fallback for frames without any
+// box never ran. It now reads doorplate cues no box overlaps beside them;
+// the other box stays, and exactly one box is added.
+TEST_F(DbSecondLookFramesTest, InkFallbackReadsAPlateBesideOtherText) {
+  const DbDetector* before_d = BeforeFallbackBesideBoxes();
+  const DbDetector* now = Detector(/*former_cues=*/false);
+  ASSERT_TRUE(before_d && now);
+  for (const auto& [index, number] : {std::pair(28, "515"), std::pair(52, "527")}) {
+    const eval::DoorFrame f = Frame(3, index);
+    ASSERT_EQ(f.Target().lines.at(0), number);
+    absl::StatusOr<std::vector<TextRegion>> before = before_d->Detect(f.bgr);
+    absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
+    ASSERT_TRUE(before.ok() && after.ok());
+    double iou = 0;
+    EXPECT_LT(BestOnLine(*before, f, &iou), 0)
+        << "frame " << index << " found without the change: the test is stale";
+    EXPECT_FALSE(before->empty()) << "frame " << index << ": no other box, the test is stale";
+    const int k = BestOnLine(*after, f, &iou);
+    ASSERT_GE(k, 0) << "frame " << index << ": no box on the plate's number";
+    EXPECT_GE(iou, 0.5) << "frame " << index;
+    EXPECT_EQ(ReadDigits(f, (*after)[k]), number) << "frame " << index;
+    EXPECT_EQ(after->size(), before->size() + 1) << "frame " << index;
+  }
+}
+
+// Seed 3, frame 302: hotel5 plate 507, hard, 1.50 m away, 31 degrees off
+// axis. Its right border is faint and the number touches the left one, so
+// the doorplate filter sees no quadrilateral and DB no text. The plate is a
+// light rectangle, but the vertical bridge grew wall specks above and below
+// into spurs (a 38 x 63 px blob of rectangularity 0.56); the horizontal
+// opening removes them, and the light plate's ink line reads "507".
+TEST_F(DbSecondLookFramesTest, LightPlateWithWallSpecksAroundItIsRead) {
+  const eval::DoorFrame f = Frame(3, 302);
+  ASSERT_EQ(f.Target().lines.at(0), "507");
+  const DbDetector* before_d = BeforeFallbackBesideBoxes();
+  const DbDetector* now = Detector(/*former_cues=*/false);
+  ASSERT_TRUE(before_d && now);
+  absl::StatusOr<std::vector<TextRegion>> before = before_d->Detect(f.bgr);
+  absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
+  ASSERT_TRUE(before.ok() && after.ok());
+  EXPECT_TRUE(before->empty()) << "found without the spur opening: the test is stale";
+  double iou = 0;
+  const int k = BestOnLine(*after, f, &iou);
+  ASSERT_GE(k, 0) << "no box on the plate's number";
+  EXPECT_GE(iou, 0.5);
+  EXPECT_EQ(ReadDigits(f, (*after)[k]), "507");
+  EXPECT_EQ(after->size(), 1u);
+  // The light plate itself is the target plate.
+  absl::StatusOr<std::vector<TextRegion>> lights =
+      FindLightPlates(f.bgr, DbSecondLookOptions().light_plate);
+  ASSERT_TRUE(lights.ok()) << lights.status();
+  ASSERT_EQ(lights->size(), 1u);
+  EXPECT_GE(BoxIoU4((*lights)[0].quad_px, f.Target().plate_quad), 0.5);
 }
 
 }  // namespace

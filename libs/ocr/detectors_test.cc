@@ -284,6 +284,69 @@ TEST(FindLightPlatesTest, FindsAPlateWhoseSideBordersBlurErased) {
   EXPECT_GE(testing::QuadIoU((*lines)[0].quad_px, RectToQuad(text)), 0.4);
 }
 
+// A light rectangle holding an ink line, as FindsAPlateWhoseSideBordersBlurErased
+// draws it, in the plate colour `plate_bgr` (BGR).
+cv::Mat LightPlateFrame(const cv::Scalar& plate_bgr, const cv::Rect& plate) {
+  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(128, 128, 132));
+  cv::Mat noise(frame.size(), CV_8UC3);
+  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(3));
+  frame += noise;
+  cv::rectangle(frame, plate, cv::Scalar(60, 60, 60), 2);
+  frame(cv::Rect(plate.x + 2, plate.y + 2, plate.width - 4, plate.height - 4)).setTo(plate_bgr);
+  cv::putText(frame, "519", cv::Point(plate.x + 8, plate.y + 22), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(40, 40, 40), 2, cv::LINE_AA);
+  cv::blur(frame, frame, cv::Size(11, 1));
+  return frame;
+}
+
+// Plates are white or light grey (the simulator's: BGR 225, 235, 235,
+// chroma ~5); a light-blue rectangle of the same brightness and ink (a lamp
+// highlight on a real photo is such a blob: chroma ~30) is no plate.
+TEST(FindLightPlatesTest, ColouredLightBlobIsNoPlate) {
+  const cv::Rect plate(300, 220, 46, 30);
+  const cv::Mat white = LightPlateFrame(cv::Scalar(225, 235, 235), plate);
+  const cv::Mat blue = LightPlateFrame(cv::Scalar(250, 215, 170), plate);  // Cr ~103, Cb ~153
+  const absl::StatusOr<std::vector<TextRegion>> on_white = FindLightPlates(white);
+  ASSERT_TRUE(on_white.ok()) << on_white.status();
+  EXPECT_EQ(on_white->size(), 1u);
+  LightPlateOptions any_colour;
+  any_colour.max_chroma = 255.0;
+  const absl::StatusOr<std::vector<TextRegion>> blue_any = FindLightPlates(blue, any_colour);
+  ASSERT_TRUE(blue_any.ok()) << blue_any.status();
+  EXPECT_EQ(blue_any->size(), 1u) << "the blue blob is no light plate at all: the test is stale";
+  const absl::StatusOr<std::vector<TextRegion>> on_blue = FindLightPlates(blue);
+  ASSERT_TRUE(on_blue.ok()) << on_blue.status();
+  EXPECT_TRUE(on_blue->empty());
+  // A grey frame has no chroma: the check does not apply.
+  cv::Mat grey;
+  cv::cvtColor(blue, grey, cv::COLOR_BGR2GRAY);
+  const absl::StatusOr<std::vector<TextRegion>> on_grey = FindLightPlates(grey);
+  ASSERT_TRUE(on_grey.ok()) << on_grey.status();
+  EXPECT_EQ(on_grey->size(), 1u);
+}
+
+// Wall specks just above and below a plate: the vertical bridge grows them
+// into thin spurs on the plate's blob (no longer a rectangle); the
+// horizontal opening removes them and the plate is found.
+TEST(FindLightPlatesTest, SpecksAboveAndBelowDoNotHideThePlate) {
+  const cv::Rect plate(300, 220, 46, 30);
+  cv::Mat frame = LightPlateFrame(cv::Scalar(225, 235, 235), plate);
+  // Light specks 3 x 4 px, 6-8 px above and below the plate, left and right.
+  for (const int x : {308, 334}) {
+    frame(cv::Rect(x, plate.y - 10, 3, 4)).setTo(cv::Scalar(175, 180, 180));
+    frame(cv::Rect(x + 4, plate.y + plate.height + 6, 3, 4)).setTo(cv::Scalar(175, 180, 180));
+  }
+  LightPlateOptions no_opening;
+  no_opening.spur_px = 1;
+  const absl::StatusOr<std::vector<TextRegion>> before = FindLightPlates(frame, no_opening);
+  ASSERT_TRUE(before.ok()) << before.status();
+  EXPECT_TRUE(before->empty()) << "found without the opening: the test is stale";
+  const absl::StatusOr<std::vector<TextRegion>> plates = FindLightPlates(frame);
+  ASSERT_TRUE(plates.ok()) << plates.status();
+  ASSERT_EQ(plates->size(), 1u);
+  EXPECT_GE(testing::QuadIoU((*plates)[0].quad_px, RectToQuad(cv::Rect2f(plate))), 0.6);
+}
+
 TEST(PlateInkLinesTest, BadInputIsInvalidArgument) {
   const cv::Mat grey(64, 64, CV_8UC1, cv::Scalar(128));
   const std::array<cv::Point2f, 4> quad = {{{4, 4}, {60, 4}, {60, 40}, {4, 40}}};
@@ -303,6 +366,12 @@ TEST(PlateInkLinesTest, BadInputIsInvalidArgument) {
   const absl::Status sl = FindLightPlates(grey, bad_light).status();
   EXPECT_EQ(sl.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(sl.message(), HasSubstr("background_block_px"));
+  LightPlateOptions bad_chroma;
+  bad_chroma.max_chroma = -1.0;
+  EXPECT_THAT(FindLightPlates(grey, bad_chroma).status().message(), HasSubstr("max_chroma"));
+  LightPlateOptions bad_spur;
+  bad_spur.spur_px = 0;
+  EXPECT_THAT(FindLightPlates(grey, bad_spur).status().message(), HasSubstr("spur_px"));
   EXPECT_EQ(FindLightPlates(cv::Mat(8, 8, CV_8UC3)).status().code(),
             absl::StatusCode::kInvalidArgument);
 }

@@ -216,6 +216,8 @@ absl::Status LightPlateOptions::Validate() const {
   }
   if (!(min_contrast > 0.0) || !std::isfinite(min_contrast)) return bad("min_contrast", "must be > 0");
   if (bridge_px < 1 || bridge_px > 64) return bad("bridge_px", "must be in [1, 64]");
+  if (spur_px < 1 || spur_px > 64) return bad("spur_px", "must be in [1, 64]");
+  if (!(max_chroma >= 0.0 && max_chroma <= 255.0)) return bad("max_chroma", "must be in [0, 255]");
   if (!(min_area_px > 0.0 && max_area_px >= min_area_px)) {
     return bad("min_area_px/max_area_px", "must satisfy 0 < min <= max");
   }
@@ -334,10 +336,43 @@ absl::StatusOr<std::vector<TextRegion>> PlateInkLines(const cv::Mat& grey,
   return lines;
 }
 
+double QuadChroma(const cv::Mat& bgr, const std::array<cv::Point2f, 4>& quad) {
+  if (bgr.empty() || bgr.type() != CV_8UC3) return 0.0;
+  for (const cv::Point2f& p : quad) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return 0.0;
+  }
+  const cv::Rect box =
+      cv::boundingRect(std::vector<cv::Point2f>(quad.begin(), quad.end())) &
+      cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (box.empty()) return 0.0;
+  cv::Mat mask = cv::Mat::zeros(box.size(), CV_8U);
+  std::vector<cv::Point> poly;
+  for (const cv::Point2f& p : quad) poly.emplace_back(cvRound(p.x) - box.x, cvRound(p.y) - box.y);
+  cv::fillConvexPoly(mask, poly, cv::Scalar(255));
+  cv::Mat ycrcb;
+  cv::cvtColor(bgr(box), ycrcb, cv::COLOR_BGR2YCrCb);
+  ycrcb.convertTo(ycrcb, CV_32F);
+  cv::Mat channels[3], chroma;
+  cv::split(ycrcb, channels);
+  cv::magnitude(channels[1] - 128.0f, channels[2] - 128.0f, chroma);
+  return cv::countNonZero(mask) > 0 ? cv::mean(chroma, mask)[0] : 0.0;
+}
+
 absl::StatusOr<std::vector<TextRegion>> FindLightPlates(const cv::Mat& image,
                                                         const LightPlateOptions& o) {
   RETURN_IF_ERROR(o.Validate());
   ASSIGN_OR_RETURN(const cv::Mat grey, PrepareGrey(image, "light_plate", 16, 8192));
+  // Chroma per pixel (OpenCV 8-bit YCrCb, neutral at 128) when the frame
+  // has colour; a grey frame has none.
+  cv::Mat chroma;
+  if (o.max_chroma < 255.0 && image.channels() >= 3) {
+    ASSIGN_OR_RETURN(const cv::Mat bgr, PrepareBgr(image, "light_plate", 16, 8192));
+    cv::Mat ycrcb, cr_cb[3];
+    cv::cvtColor(bgr, ycrcb, cv::COLOR_BGR2YCrCb);
+    ycrcb.convertTo(ycrcb, CV_32F);
+    cv::split(ycrcb, cr_cb);
+    cv::magnitude(cr_cb[1] - 128.0f, cr_cb[2] - 128.0f, chroma);
+  }
   cv::Mat background, diff;
   cv::blur(grey, background, cv::Size(o.background_block_px, o.background_block_px),
            cv::Point(-1, -1), cv::BORDER_REPLICATE);
@@ -352,6 +387,10 @@ absl::StatusOr<std::vector<TextRegion>> FindLightPlates(const cv::Mat& image,
     cv::morphologyEx(light, light, cv::MORPH_CLOSE,
                      cv::getStructuringElement(cv::MORPH_RECT, cv::Size(1, o.bridge_px)));
   }
+  if (o.spur_px > 1) {
+    cv::morphologyEx(light, light, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(o.spur_px, 1)));
+  }
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(light, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   std::vector<TextRegion> plates;
@@ -365,6 +404,15 @@ absl::StatusOr<std::vector<TextRegion>> FindLightPlates(const cv::Mat& image,
     if (h <= 0 || w / h < o.min_aspect || w / h > o.max_aspect) continue;
     const double rectangularity = area / std::max(1.0f, rect.size.area());
     if (rectangularity < o.min_rectangularity) continue;
+    if (!chroma.empty()) {
+      // Mean chroma of the blob's light pixels (text and border excluded).
+      const cv::Rect box = cv::boundingRect(contour);
+      cv::Mat mask = cv::Mat::zeros(box.size(), CV_8U);
+      cv::drawContours(mask, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255),
+                       cv::FILLED, cv::LINE_8, cv::noArray(), 0, -box.tl());
+      mask &= light(box);
+      if (cv::mean(chroma(box), mask)[0] > o.max_chroma) continue;
+    }
     ASSIGN_OR_RETURN(const std::vector<TextRegion> ink, PlateInkLines(grey, quad, o.ink));
     if (ink.empty()) continue;
     TextRegion plate;

@@ -142,6 +142,11 @@ absl::StatusOr<std::vector<TextRegion>> PlateInkLines(const cv::Mat& grey,
                                                       const std::array<cv::Point2f, 4>& plate,
                                                       const PlateInkOptions& options = {});
 
+// Mean chroma sqrt((Cr - 128)² + (Cb - 128)²) (OpenCV 8-bit YCrCb) of the
+// pixels inside `quad` (frame px) of the 8-bit BGR frame `bgr`; 0 for a
+// grey frame or a quad outside it. A white or grey plate is near 0.
+double QuadChroma(const cv::Mat& bgr, const std::array<cv::Point2f, 4>& quad);
+
 // Light rectangles that may be plates (frame px).
 struct LightPlateOptions {
   // Local background: mean over a background_block_px square [px].
@@ -151,11 +156,22 @@ struct LightPlateOptions {
   // Vertical closing [px] that rejoins the light strips above and below a
   // text line blur has spread over the whole plate width (1 disables).
   int bridge_px = 17;  // [1, 64]
+  // Horizontal opening [px] after the bridge: removes the thin vertical
+  // spurs the bridge grows from wall specks above and below a plate (they
+  // made a blurred plate's blob 60 % taller than the plate and not
+  // rectangular); light areas at least this wide survive (1 disables).
+  int spur_px = 7;  // [1, 64]
   // Blob limits: area of the filled outer contour [px²], width / height of
   // its minimum-area rectangle, and contour area / rectangle area.
   double min_area_px = 300.0, max_area_px = 12000.0;
   double min_aspect = 0.9, max_aspect = 2.6;
   double min_rectangularity = 0.75;  // (0, 1]
+  // Plates are white or light grey: the mean chroma of the blob's light
+  // pixels, sqrt((Cr - 128)² + (Cb - 128)²) in OpenCV's 8-bit YCrCb, must
+  // not exceed this (simulator plates under the corridors' lights: <= 4; a
+  // blue lamp highlight on an ICDAR 2015 photo: 64). 255 disables; grey
+  // frames have chroma 0.
+  double max_chroma = 10.0;  // [0, 255]
   // Blobs must contain a text line (PlateInkLines with these options).
   PlateInkOptions ink;
 

@@ -65,6 +65,11 @@ absl::Status PipelineOptions::Validate() const {
       return absl::InvalidArgumentError("reread_margin_ratios: each must be >= 0");
     }
   }
+  for (float f : reread_horizontal_stretches) {
+    if (!(f > 0.0f && f <= 8.0f)) {
+      return absl::InvalidArgumentError("reread_horizontal_stretches: each must be in (0, 8]");
+    }
+  }
   return absl::OkStatus();
 }
 
@@ -174,22 +179,48 @@ absl::StatusOr<Line> OcrPipeline::ReadLine(const cv::Mat& bgr, const Quad& quad,
     // Alternative crops of the same quad; the most confident read wins.
     // Each with the rectification it was cut with (the contrast-stretched
     // crop has the first crop's geometry).
-    std::vector<std::pair<cv::Mat, RectifyOptions>> alternatives;
+    // A horizontally stretched alternative has `x_scale` > 1 (crop columns
+    // per unstretched column).
+    struct Alternative {
+      cv::Mat crop;
+      RectifyOptions rectify;
+      float x_scale = 1.0f;
+    };
+    std::vector<Alternative> alternatives;
     if (options_.reread_contrast_stretch) {
-      alternatives.emplace_back(StretchContrast(*crop), options_.rectify);
+      alternatives.push_back({StretchContrast(*crop), options_.rectify});
     }
+    std::vector<Alternative> bases = {{*crop, options_.rectify}};
     for (float margin : options_.reread_margin_ratios) {
       if (margin == options_.rectify.margin_ratio) continue;
       RectifyOptions r = options_.rectify;
       r.margin_ratio = margin;
-      if (auto alt = RectifyQuad(bgr, quad, r); alt.ok()) alternatives.emplace_back(*alt, r);
+      if (auto alt = RectifyQuad(bgr, quad, r); alt.ok()) {
+        alternatives.push_back({*alt, r});
+        bases.push_back({*alt, r});
+      }
     }
-    for (const auto& [alt, alt_rectify] : alternatives) {
-      absl::StatusOr<RecognizedText> again = ReadCrop(alt, recognizer, digits_only);
+    for (float stretch : options_.reread_horizontal_stretches) {
+      if (stretch == 1.0f) continue;
+      for (const Alternative& base : bases) {
+        const int width = std::max(1, static_cast<int>(std::lround(base.crop.cols * stretch)));
+        if (width > options_.rectify.max_side_px) continue;
+        cv::Mat wide;
+        cv::resize(base.crop, wide, cv::Size(width, base.crop.rows), 0, 0, cv::INTER_LINEAR);
+        alternatives.push_back(
+            {wide, base.rectify, static_cast<float>(width) / std::max(1, base.crop.cols)});
+      }
+    }
+    for (const Alternative& alt : alternatives) {
+      absl::StatusOr<RecognizedText> again = ReadCrop(alt.crop, recognizer, digits_only);
       if (!again.ok()) return again.status();
       if (!again->text.empty() && (read->text.empty() || again->confidence > read->confidence)) {
+        for (RecognizedWord& w : again->words) {  // back to unstretched crop columns
+          w.x_begin_px /= alt.x_scale;
+          w.x_end_px /= alt.x_scale;
+        }
         read = std::move(again);
-        read_rectify = alt_rectify;
+        read_rectify = alt.rectify;
       }
       if (!uncertain(*read)) break;
     }

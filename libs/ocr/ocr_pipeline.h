@@ -128,6 +128,16 @@ struct PipelineOptions {
   float reread_below_confidence = 0.9f;  // [0, 1]
   std::vector<float> reread_margin_ratios = {0.05f, 0.35f};  // each >= 0
   bool reread_contrast_stretch = true;
+  // Re-reads also try each crop above (the first crop and each margin's)
+  // stretched horizontally by each of these factors (> 0; 1 = unchanged),
+  // after the plain alternatives. PP-OCR emits one CTC step per 8 px of its
+  // 48 px high input, so a small room number gets about 4 steps per digit,
+  // and a blurred digit can lose its step to a neighbour ("0" for 502,
+  // "520" for 529 on hard simulator frames); stretched, each digit spans
+  // more steps. Word positions of a stretched read are mapped back to the
+  // unstretched crop. Costs up to 6 more reads (~25 ms each for a room
+  // number on one core), only on lines still uncertain after the others.
+  std::vector<float> reread_horizontal_stretches = {1.25f, 1.5f};
   // Re-read only digits-only (room-number) lines: they are short and cheap
   // to read again, while an uncertain general-text line through Tesseract
   // already tries all nine binarizations (~0.1 s) and would cost that again

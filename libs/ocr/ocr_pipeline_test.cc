@@ -240,6 +240,30 @@ TEST(OcrPipelineTest, UncertainDigitReadIsReadAgainFromAWiderCropAndTheConfident
   EXPECT_EQ(rec->widths.back(), 114);
 }
 
+TEST(OcrPipelineTest, StillUncertainDigitReadIsReadAgainFromHorizontallyStretchedCrops) {
+  // Crops 106 (first), 106 (contrast), 102 (margin 0.05), 114 (0.35) px wide;
+  // then stretched 1.25x: 133, 128, 143 (confident: stop).
+  const WidthSensitiveRecognizer* rec = nullptr;
+  auto pipeline = WidthPipeline(140, &rec);
+  ReadOptions options;
+  options.digits_only = true;
+  auto r = pipeline->RecognizeRegions(kFrame, {RectQuad(100, 100, 100, 20)}, options);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->lines[0].text, "512");
+  EXPECT_EQ(rec->calls, 7);
+  EXPECT_EQ(rec->widths.back(), 143);
+  PipelineOptions none;
+  none.reread_horizontal_stretches.clear();
+  auto unstretched = WidthPipeline(140, &rec, none);
+  r = unstretched->RecognizeRegions(kFrame, {RectQuad(100, 100, 100, 20)}, options);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->lines[0].text, "572");
+  EXPECT_EQ(rec->calls, 4);
+  PipelineOptions bad;
+  bad.reread_horizontal_stretches = {0.0f};
+  EXPECT_FALSE(bad.Validate().ok());
+}
+
 TEST(OcrPipelineTest, ConfidentOrGeneralTextReadsAreNotReadAgain) {
   const WidthSensitiveRecognizer* rec = nullptr;
   auto pipeline = WidthPipeline(0, &rec);  // always confident

@@ -7,19 +7,27 @@
 // step's best digits, and the CPU time per frame; crops go to
 // <out>/s<seed>_f<frame>_{db<k>,true}.png.
 //
-//   ocr_rec_probe --seed 1 --frames 96,128 --out /tmp/probe [--steps]
+//   ocr_rec_probe --seed 1 --frames 96,128 --out /tmp/probe [--steps] [--tesseract 1]
 //     --steps: each step's best digits and top classes (first crop).
-//   ocr_rec_probe --seed 1 --all_hotel 1 --dump FILE [--difficulty hard]
+//     --tesseract 1: also Tesseract digits-only on each crop, once per
+//       binarization (every candidate's read and confidence).
+//   ocr_rec_probe --seed 1 --all_hotel 1 --dump FILE [--difficulty hard] [--true_box 0]
+//       [--variants 0]
 //     JSON lines, one per (frame, box): truth, IoU, the pipeline's read and,
 //     per crop variant (quiet zone 0.05/0.15/0.25/0.35, contrast-stretched,
-//     sharpened, rectified to 48 px), each step's blank / digit / digit
-//     look-alike / other probabilities — to compare decodes offline.
+//     sharpened, shifted by 2/4/6 canvas px, stretched 1.25x/1.5x
+//     horizontally, rectified to 48 px), each step's blank / digit / digit
+//     look-alike / other probabilities, and Tesseract's digits-only reads —
+//     to compare decodes offline. Prints, over the DB boxes on the number,
+//     how many the pipeline, the most confident variant, any variant and
+//     Tesseract read exactly (--variants 0: the pipeline's reads only).
 #include <time.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -35,6 +43,7 @@
 #include "libs/ocr/ocr_pipeline.h"
 #include "libs/ocr/ppocr_recognizer.h"
 #include "libs/ocr/rectify.h"
+#include "libs/ocr/tesseract_recognizer.h"
 
 namespace signmap::ocr {
 namespace {
@@ -122,8 +131,22 @@ cv::Mat Sharpen(const cv::Mat& crop, double sigma, double amount) {
   return out;
 }
 
+// DumpAll's counts over the DB boxes on the number line.
+struct DumpTally {
+  int boxes = 0;
+  int pipeline_right = 0;
+  int max_confidence_right = 0;
+  int any_variant_right = 0;
+  int tesseract_right = 0;
+  int uncertain = 0;
+  int uncertain_pipeline_right = 0;
+  int uncertain_tesseract_right = 0;
+  std::map<std::string, int> variant_right;
+};
+
 int DumpAll(uint64_t seed, std::vector<int> frames, const std::string& path,
-            const std::string& difficulty) {
+            const std::string& difficulty, bool true_box, bool variants) {
+  DumpTally tally;
   cv::setNumThreads(1);
   eval::DoorFrameOptions fo;
   fo.seed = seed;
@@ -143,6 +166,12 @@ int DumpAll(uint64_t seed, std::vector<int> frames, const std::string& path,
   if (!pipeline.ok()) return 1;
   auto rec = PpocrRecognizer::Create(eo.model_dir);
   if (!rec.ok()) return 1;
+  auto tess_or = TesseractRecognizer::Create();
+  if (!tess_or.ok()) {
+    std::cerr << tess_or.status() << "\n";
+    return 1;
+  }
+  const TesseractRecognizer* tess = tess_or->get();
   FILE* fp = std::fopen(path.c_str(), "w");
   if (fp == nullptr) return 1;
   if (frames.empty()) {
@@ -162,7 +191,8 @@ int DumpAll(uint64_t seed, std::vector<int> frames, const std::string& path,
     const eval::TextTruth& t = f->Target();
     if (t.line_quads.empty()) continue;
     auto det = (*pipeline)->Detect(f->bgr, ro);
-    std::vector<std::pair<std::string, Quad>> quads = {{"true", t.line_quads[0]}};
+    std::vector<std::pair<std::string, Quad>> quads;
+    if (true_box) quads.push_back({"true", t.line_quads[0]});
     if (det.ok()) {
       for (size_t k = 0; k < det->regions.size(); ++k) {
         quads.push_back({absl::StrCat("db", k), det->regions[k].quad_px});
@@ -170,6 +200,8 @@ int DumpAll(uint64_t seed, std::vector<int> frames, const std::string& path,
     }
     for (const auto& [name, q] : quads) {
       const double iou = QuadIoU(q, t.line_quads[0]);
+      // A DB box on the number: counted in the summary.
+      const bool number_box = name != "true" && iou > 0.5;
       std::string pipe_read;
       float pipe_conf = 0;
       if (auto rr = (*pipeline)->RecognizeRegions(f->bgr, {q}, ro); rr.ok()) {
@@ -180,34 +212,97 @@ int DumpAll(uint64_t seed, std::vector<int> frames, const std::string& path,
                    static_cast<unsigned long>(seed), i, eval::DifficultyName(f->spec.difficulty),
                    t.lines[0].c_str(), name.c_str(), iou, pipe_read.c_str(), pipe_conf);
       bool first = true;
+      std::string best_read, tess_read;  // most confident over the variants / Tesseract's
+      float best_conf = -1.0f, tess_conf = -1.0f;
+      bool any_right = false;
+      std::string tess_json;
       const auto emit = [&](const std::string& vname, const cv::Mat& c) {
         auto p = (*rec)->ClassProbabilities(c);
         if (!p.ok()) return;
         std::fprintf(fp, "%s\"%s\":%s", first ? "" : ",", vname.c_str(),
                      Reduced(*p, (*rec)->charset()).c_str());
         first = false;
+        auto d = CtcGreedyDecodeWords(*p, (*rec)->charset(), (*rec)->options().decode, true);
+        if (!d.ok() || !number_box) return;
+        const bool right = d->text.text == t.lines[0];
+        tally.variant_right[vname] += right;
+        any_right |= right;
+        if (!d->text.text.empty() && d->text.confidence > best_conf) {
+          best_conf = d->text.confidence;
+          best_read = d->text.text;
+        }
       };
       for (float margin : {0.15f, 0.05f, 0.25f, 0.35f}) {
+        if (!variants) break;
         RectifyOptions r = po.rectify;
         r.margin_ratio = margin;
         auto crop = RectifyQuad(f->bgr, q, r);
         if (!crop.ok()) continue;
         const std::string m = absl::StrCat("m", static_cast<int>(std::lround(margin * 100)));
         emit(m, *crop);
-        if (margin == 0.15f || margin == 0.05f) {
-          emit(m + "_st", StretchContrast(*crop));
-          emit(m + "_sh", Sharpen(*crop, 1.0, 1.0));
+        if (margin != 0.15f && margin != 0.05f) continue;
+        emit(m + "_st", StretchContrast(*crop));
+        emit(m + "_sh", Sharpen(*crop, 1.0, 1.0));
+        // The crop shifted right on the canvas by dx canvas px (the phase of
+        // the CTC step grid: one step is 8 canvas px), and stretched
+        // horizontally (more steps per character).
+        for (int dx : {2, 4, 6}) {
+          const int pad = std::max(1, static_cast<int>(std::lround(dx * crop->rows / 48.0)));
+          cv::Mat shifted;
+          cv::copyMakeBorder(*crop, shifted, 0, 0, pad, 0, cv::BORDER_REPLICATE);
+          emit(absl::StrCat(m, "_dx", dx), shifted);
+        }
+        for (double sx : {1.25, 1.5}) {
+          cv::Mat wide;
+          cv::resize(*crop, wide, cv::Size(), sx, 1.0, cv::INTER_LINEAR);
+          emit(absl::StrCat(m, "_sx", static_cast<int>(sx * 100)), wide);
         }
         if (margin == 0.15f) {
           RectifyOptions r48 = r;
           r48.output_height_px = 48;
           if (auto c48 = RectifyQuad(f->bgr, q, r48); c48.ok()) emit(m + "_h48", *c48);
         }
+        // Tesseract as the service configures it (nine binarizations, the
+        // most confident kept), digits-only.
+        RecognizeOptions dro;
+        dro.digits_only = true;
+        auto tr = tess->Recognize(*crop, dro);
+        const std::string tt = tr.ok() ? tr->text : "";
+        const float tc = tr.ok() ? tr->confidence : 0.0f;
+        absl::StrAppend(&tess_json, tess_json.empty() ? "" : ",", "\"", m, "\":[\"", tt, "\",", tc,
+                        "]");
+        if (!tt.empty() && tc > tess_conf) {
+          tess_conf = tc;
+          tess_read = tt;
+        }
       }
-      std::fprintf(fp, "}}\n");
+      std::fprintf(fp, "},\"tess\":{%s}}\n", tess_json.c_str());
       std::fflush(fp);
+      if (number_box) {
+        ++tally.boxes;
+        tally.pipeline_right += pipe_read == t.lines[0];
+        tally.max_confidence_right += best_read == t.lines[0];
+        tally.any_variant_right += any_right;
+        tally.tesseract_right += tess_read == t.lines[0];
+        if (pipe_conf < 0.9f) {
+          ++tally.uncertain;
+          tally.uncertain_pipeline_right += pipe_read == t.lines[0];
+          tally.uncertain_tesseract_right += tess_read == t.lines[0];
+        }
+      }
     }
   }
+  // Summary over the DB boxes on the number (IoU > 0.5 with the true line).
+  std::printf("seed %lu: %d DB boxes on the number\n", static_cast<unsigned long>(seed),
+              tally.boxes);
+  std::printf("  pipeline (PP-OCRv4 digits-only, re-reads) exact: %d\n", tally.pipeline_right);
+  std::printf("  most confident of the %zu crop variants exact: %d; some variant exact: %d\n",
+              tally.variant_right.size(), tally.max_confidence_right, tally.any_variant_right);
+  std::printf("  Tesseract digits-only (more confident of m15/m5) exact: %d\n",
+              tally.tesseract_right);
+  std::printf("  pipeline confidence < 0.9: %d boxes, pipeline exact %d, Tesseract exact %d\n",
+              tally.uncertain, tally.uncertain_pipeline_right, tally.uncertain_tesseract_right);
+  for (const auto& [v, n] : tally.variant_right) std::printf("    variant %s exact: %d\n", v.c_str(), n);
   std::fclose(fp);
   return 0;
 }
@@ -217,6 +312,9 @@ int Main(int argc, char** argv) {
   std::vector<int> frames;
   std::string out = "/tmp/ocr_rec_probe";
   bool steps = false;
+  bool tesseract = false;  // also Tesseract digits-only per binarization
+  bool true_box = true;    // --dump: also the true number line
+  bool variants = true;    // --dump: the crop variants and Tesseract (else the pipeline only)
   std::string dump;  // JSON lines of reduced step distributions per variant
   bool all_hotel = false;
   std::string difficulty;  // --all_hotel: only frames of this difficulty
@@ -224,6 +322,12 @@ int Main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--steps") {
       steps = true;
+    } else if (a == "--variants") {
+      variants = std::string(argv[++i]) == "1";
+    } else if (a == "--true_box") {
+      true_box = std::string(argv[++i]) == "1";
+    } else if (a == "--tesseract") {
+      tesseract = std::string(argv[++i]) == "1";
     } else if (a == "--difficulty") {
       difficulty = argv[++i];
     } else if (a == "--dump") {
@@ -245,7 +349,7 @@ int Main(int argc, char** argv) {
       return 2;
     }
   }
-  if (all_hotel && !dump.empty()) return DumpAll(seed, frames, dump, difficulty);
+  if (all_hotel && !dump.empty()) return DumpAll(seed, frames, dump, difficulty, true_box, variants);
   if (frames.empty()) {
     std::cerr << "usage: ocr_rec_probe --seed S --frames A,B,... [--out DIR] [--steps]\n";
     return 2;
@@ -279,6 +383,19 @@ int Main(int argc, char** argv) {
   }
   auto rec = PpocrRecognizer::Create(eo.model_dir);
   if (!rec.ok()) return 1;
+  // One Tesseract per binarization (reads every candidate, for comparison).
+  std::vector<std::unique_ptr<TesseractRecognizer>> tess;
+  if (tesseract) {
+    for (Binarization b : AllBinarizations()) {
+      TesseractRecognizerOptions to;
+      to.binarizations = {b};
+      to.min_confidence = 0.0f;
+      to.digits_min_word_confidence = 0.0f;
+      auto t = TesseractRecognizer::Create(to);
+      if (!t.ok()) return 1;
+      tess.push_back(std::move(*t));
+    }
+  }
   std::system(absl::StrCat("mkdir -p ", out).c_str());
   ReadOptions ro;
   ro.recognizer = "ppocr";
@@ -354,6 +471,17 @@ int Main(int argc, char** argv) {
                       d.ok() ? d->text.text.c_str() : "?", d.ok() ? d->text.confidence : 0.0f,
                       g.ok() ? g->text.text.c_str() : "?", g.ok() ? g->text.confidence : 0.0f);
           if (steps && margin == 0.15f && !stretch) PrintSteps(*p, (*rec)->charset());
+          if (!tess.empty() && !stretch) {
+            std::printf("      tesseract:");
+            for (const auto& t : tess) {
+              RecognizeOptions dro;
+              dro.digits_only = true;
+              auto tr = t->Recognize(c, dro);
+              std::printf(" %s=\"%s\"%.2f", std::string(BinarizationName(t->options().binarizations[0])).c_str(),
+                          tr.ok() ? tr->text.c_str() : "?", tr.ok() ? tr->confidence : 0.0f);
+            }
+            std::printf("\n");
+          }
         }
       }
     }
