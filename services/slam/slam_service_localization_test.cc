@@ -37,11 +37,7 @@ constexpr double kLocalizeFromM = 3.0, kLocalizeToM = 9.5;
 class SlamServiceLocalizationTest : public SlamServiceTest {
  protected:
   SlamServiceLocalizationTest() {
-    absl::StatusOr<std::string> path = vslam::SimVocabularyPath(SIGNMAP_SOURCE_DIR);
-    if (path.ok()) {
-      absl::StatusOr<std::shared_ptr<const bow::Vocabulary>> v = vslam::LoadVocabularyFile(*path);
-      if (v.ok()) vocabulary_ = *v;
-    }
+    UseSimVocabulary();
     // Keyframe pages cut by size after ~4 keyframes of ~1,000 features, so
     // the LOCALIZATION session's load (page size 100) must follow the page
     // tokens through about a dozen size-cut pages.
@@ -64,35 +60,12 @@ class SlamServiceLocalizationTest : public SlamServiceTest {
   }
 
   grpc::Status Delete(const std::string& name, v1::DeleteSessionResponse* response) {
-    v1::DeleteSessionRequest request;
-    request.set_name(name);
-    grpc::ClientContext context;
-    context.set_deadline(Deadline());
-    return stub_->DeleteSession(&context, request, response);
+    return DeleteSession(name, response);
   }
 
   // Every keyframe of maps/hotel5, all pages (page size `page_size`).
   std::vector<v1::Keyframe> ListAllKeyframes(int page_size = 7) {
-    std::vector<v1::Keyframe> out;
-    std::string token;
-    int pages = 0;
-    do {
-      v1::ListKeyframesRequest request;
-      request.set_parent("maps/hotel5");
-      request.set_page_size(page_size);
-      request.set_page_token(token);
-      v1::ListKeyframesResponse response;
-      grpc::ClientContext context;
-      context.set_deadline(Deadline());
-      const grpc::Status s = map_stub_->ListKeyframes(&context, request, &response);
-      EXPECT_TRUE(s.ok()) << s.error_message();
-      if (!s.ok()) break;
-      EXPECT_LE(response.keyframes_size(), page_size);
-      out.insert(out.end(), response.keyframes().begin(), response.keyframes().end());
-      token = response.next_page_token();
-      ++pages;
-    } while (!token.empty() && pages < 10000);
-    return out;
+    return ListKeyframesOf("maps/hotel5", page_size);
   }
 
   v1::Map GetMap() {

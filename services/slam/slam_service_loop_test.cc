@@ -54,11 +54,7 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
 class SlamServiceLoopTest : public SlamServiceTest {
  protected:
   SlamServiceLoopTest() {
-    absl::StatusOr<std::string> path = vslam::SimVocabularyPath(SIGNMAP_SOURCE_DIR);
-    if (path.ok()) {
-      absl::StatusOr<std::shared_ptr<const bow::Vocabulary>> v = vslam::LoadVocabularyFile(*path);
-      if (v.ok()) vocabulary_ = *v;
-    }
+    UseSimVocabulary();
   }
   // libs/vslam loop_closing_test's tracker settings at 320 × 240.
   void TuneSlamOptions(SlamServiceOptions* o) override {
@@ -97,32 +93,10 @@ class SlamServiceLoopTest : public SlamServiceTest {
   }
 
   grpc::Status Delete(const std::string& name, v1::DeleteSessionResponse* response) {
-    v1::DeleteSessionRequest request;
-    request.set_name(name);
-    grpc::ClientContext context;
-    context.set_deadline(Deadline());
-    return stub_->DeleteSession(&context, request, response);
+    return DeleteSession(name, response);
   }
 
-  std::vector<v1::Keyframe> ListAllKeyframes() {
-    std::vector<v1::Keyframe> out;
-    std::string token;
-    do {
-      v1::ListKeyframesRequest request;
-      request.set_parent("maps/loop");
-      request.set_page_size(100);
-      request.set_page_token(token);
-      v1::ListKeyframesResponse response;
-      grpc::ClientContext context;
-      context.set_deadline(Deadline());
-      const grpc::Status s = map_stub_->ListKeyframes(&context, request, &response);
-      EXPECT_TRUE(s.ok()) << s.error_message();
-      if (!s.ok()) break;
-      out.insert(out.end(), response.keyframes().begin(), response.keyframes().end());
-      token = response.next_page_token();
-    } while (!token.empty());
-    return out;
-  }
+  std::vector<v1::Keyframe> ListAllKeyframes() { return ListKeyframesOf("maps/loop", 100); }
 
   static int64_t Stamp(const google::protobuf::Timestamp& t) {
     return StampFromProto(t, true, "stamp").value();

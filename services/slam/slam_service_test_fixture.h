@@ -15,6 +15,7 @@
 #include "libs/laser/laser_test_util.h"
 #include "libs/semantic_map/sqlite_map_store.h"
 #include "libs/sim/builtin_worlds.h"
+#include "libs/vslam/keyframe_bow.h"
 #include "services/map/map_service.h"
 #include "services/runtime/service_host.h"
 #include "services/runtime/testing/test_support.h"
@@ -209,6 +210,50 @@ class SlamServiceTest : public ::testing::Test {
       token = response.next_page_token();
     } while (!token.empty());
     return out;
+  }
+
+  // Every keyframe of `map` ("maps/x") from map-service, all pages of at
+  // most `page_size` keyframes.
+  std::vector<v1::Keyframe> ListKeyframesOf(const std::string& map, int page_size) {
+    std::vector<v1::Keyframe> out;
+    std::string token;
+    int pages = 0;
+    do {
+      v1::ListKeyframesRequest request;
+      request.set_parent(map);
+      request.set_page_size(page_size);
+      request.set_page_token(token);
+      v1::ListKeyframesResponse response;
+      grpc::ClientContext context;
+      context.set_deadline(Deadline());
+      const grpc::Status s = map_stub_->ListKeyframes(&context, request, &response);
+      EXPECT_TRUE(s.ok()) << s.error_message();
+      if (!s.ok()) break;
+      EXPECT_LE(response.keyframes_size(), page_size);
+      out.insert(out.end(), response.keyframes().begin(), response.keyframes().end());
+      token = response.next_page_token();
+      ++pages;
+    } while (!token.empty() && pages < 10000);
+    return out;
+  }
+
+  // DeleteSession of `name` ("sessions/x").
+  grpc::Status DeleteSession(const std::string& name, v1::DeleteSessionResponse* response) {
+    v1::DeleteSessionRequest request;
+    request.set_name(name);
+    grpc::ClientContext context;
+    context.set_deadline(Deadline());
+    return stub_->DeleteSession(&context, request, response);
+  }
+
+  // Gives the service libs/vslam's simulator vocabulary (call in a derived
+  // fixture's constructor, before SetUp); leaves vocabulary_ empty when the
+  // file is missing, and the camera tests then fail on it.
+  void UseSimVocabulary() {
+    absl::StatusOr<std::string> path = vslam::SimVocabularyPath(SIGNMAP_SOURCE_DIR);
+    if (!path.ok()) return;
+    absl::StatusOr<std::shared_ptr<const bow::Vocabulary>> v = vslam::LoadVocabularyFile(*path);
+    if (v.ok()) vocabulary_ = *v;
   }
 
   v1::Session GetSession(const std::string& name) {
