@@ -6,7 +6,7 @@ signmap_cc_library(
   SRCS map_types.cc page_token.cc validation.cc topology.cc semantic_map.cc
        sqlite_db.cc sqlite_map_store.cc sqlite_map_store_layers.cc
   HDRS map_types.h page_token.h test_util.h map_store.h validation.h topology.h semantic_map.h
-       sqlite_db.h sqlite_map_store.h sqlite_store_internal.h store_rows.h replica_test_cases.h
+       sqlite_db.h sqlite_map_store.h sqlite_store_internal.h store_rows.h replica_test_cases.h migration_test_cases.h
   DEPS signmap::text signmap::common SQLite::SQLite3 absl::status absl::statusor
        absl::strings absl::synchronization absl::time Eigen3::Eigen
 )

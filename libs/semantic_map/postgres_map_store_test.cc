@@ -13,6 +13,7 @@
 #include "gtest/gtest.h"
 #include "libs/semantic_map/map_store_conformance.h"
 #include "libs/semantic_map/map_store_factory.h"
+#include "libs/semantic_map/migration_test_cases.h"
 #include "libs/semantic_map/postgres_test_server.h"
 #include "libs/semantic_map/replica_test_cases.h"
 
@@ -266,23 +267,12 @@ TEST_F(PostgresMapStoreTest, Version3DatabaseMigratesKeepingRows) {
 // Opening it migrates, keeps every row (features equal), counts the visual
 // keyframes already stored, and new keyframes keep their intrinsics.
 TEST_F(PostgresMapStoreTest, Version4DatabaseMigratesKeepingRows) {
-  Keyframe laser, visual;
-  laser.id = 1;
-  laser.stamp = kT0;
-  visual.id = 2;
-  visual.stamp = kT0 + absl::Seconds(1);
-  visual.camera_id = "robot-a/camera";
-  visual.features.resize(3);
-  for (size_t i = 0; i < visual.features.size(); ++i) {
-    visual.features[i].x_px = 10.25f * static_cast<float>(i + 1);
-    visual.features[i].map_point_id = static_cast<int64_t>(i);
-    visual.features[i].descriptor.assign(kKeyframeDescriptorBytes, static_cast<char>('a' + i));
-  }
+  const testing::Version4Keyframes k = testing::MakeVersion4Keyframes(kT0);
   {
     auto store = PostgresMapStore::Open({url_});
     ASSERT_TRUE(store.ok()) << store.status();
     ASSERT_TRUE((*store)->CreateMap(Map("office"), kT0).ok());
-    ASSERT_TRUE((*store)->AddKeyframes("office", {"v4-kf", 9}, {laser, visual}, kT0).ok());
+    ASSERT_TRUE((*store)->AddKeyframes("office", {"v4-kf", 9}, {k.laser, k.visual}, kT0).ok());
   }
   {
     auto conn = pg::Conn::Connect(url_, 10, "test");
@@ -296,27 +286,7 @@ TEST_F(PostgresMapStoreTest, Version4DatabaseMigratesKeepingRows) {
   }
   auto store = PostgresMapStore::Open({url_});
   ASSERT_TRUE(store.ok()) << store.status();
-  absl::StatusOr<MapInfo> info = (*store)->GetMap("office");
-  ASSERT_TRUE(info.ok()) << info.status();
-  EXPECT_EQ(info->keyframe_count, 2);
-  EXPECT_EQ(info->visual_keyframe_count, 1);  // counted by the migration
-  absl::StatusOr<Page<Keyframe>> page = (*store)->ListKeyframes("office", {10, ""});
-  ASSERT_TRUE(page.ok()) << page.status();
-  ASSERT_EQ(page->items.size(), 2u);
-  EXPECT_TRUE(page->items[0].features.empty());
-  EXPECT_EQ(page->items[1].features, visual.features);
-  EXPECT_EQ(page->items[1].camera_id, "robot-a/camera");
-  EXPECT_FALSE(page->items[1].camera.known());
-  EXPECT_TRUE((*store)->AddKeyframes("office", {"v4-kf", 9}, {laser, visual}, kT0)->replayed);
-  Keyframe with_camera = visual;
-  with_camera.id = 3;
-  with_camera.camera = {640, 480, 525.0, 526.5, 319.5, 239.25, {0.1, -0.2, 0.001, 0.002, 0.03}};
-  ASSERT_TRUE((*store)->AddKeyframes("office", {}, {with_camera}, kT0).ok());
-  page = (*store)->ListKeyframes("office", {10, ""});
-  ASSERT_TRUE(page.ok()) << page.status();
-  ASSERT_EQ(page->items.size(), 3u);
-  EXPECT_EQ(page->items[2].camera, with_camera.camera);
-  EXPECT_EQ((*store)->GetMap("office")->visual_keyframe_count, 2);
+  testing::ExpectVersion4RowsMigrated(store->get(), k, kT0);
 }
 
 TEST_F(PostgresMapStoreTest, ReconnectsAfterTheConnectionIsKilled) {

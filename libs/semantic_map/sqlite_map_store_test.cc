@@ -9,6 +9,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "libs/semantic_map/map_store_conformance.h"
+#include "libs/semantic_map/migration_test_cases.h"
 
 namespace signmap::semantic_map {
 namespace {
@@ -206,26 +207,14 @@ TEST_F(SqliteMapStoreTest, Version3FileMigratesKeepingRows) {
 // keep their intrinsics.
 TEST_F(SqliteMapStoreTest, Version4FileMigratesKeepingRows) {
   const absl::Time t0 = absl::FromUnixSeconds(1'700'000'000);
-  Keyframe laser, visual;
-  laser.id = 1;
-  laser.stamp = t0;
-  laser.pose.position_m = {1.5, -2, 0};
-  visual.id = 2;
-  visual.stamp = t0 + absl::Seconds(1);
-  visual.camera_id = "robot-a/camera";
-  visual.features.resize(3);
-  for (size_t i = 0; i < visual.features.size(); ++i) {
-    visual.features[i].x_px = 10.25f * static_cast<float>(i + 1);
-    visual.features[i].map_point_id = static_cast<int64_t>(i);
-    visual.features[i].descriptor.assign(kKeyframeDescriptorBytes, static_cast<char>('a' + i));
-  }
+  const testing::Version4Keyframes k = testing::MakeVersion4Keyframes(t0);
   {
     auto store = SqliteMapStore::Open({path_});
     ASSERT_TRUE(store.ok()) << store.status();
     MapInfo map;
     map.map_id = "office";
     ASSERT_TRUE((*store)->CreateMap(map, t0).ok());
-    ASSERT_TRUE((*store)->AddKeyframes("office", {"v4-kf", 9}, {laser, visual}, t0).ok());
+    ASSERT_TRUE((*store)->AddKeyframes("office", {"v4-kf", 9}, {k.laser, k.visual}, t0).ok());
   }
   const std::string features_before =
       Pragma(path_, "SELECT hex(features) FROM keyframes WHERE id = 2");
@@ -241,28 +230,7 @@ TEST_F(SqliteMapStoreTest, Version4FileMigratesKeepingRows) {
   ASSERT_TRUE(store.ok()) << store.status();
   EXPECT_EQ(Pragma(path_, "SELECT version FROM schema_version"), "5");
   EXPECT_EQ(Pragma(path_, "SELECT hex(features) FROM keyframes WHERE id = 2"), features_before);
-  absl::StatusOr<MapInfo> info = (*store)->GetMap("office");
-  ASSERT_TRUE(info.ok()) << info.status();
-  EXPECT_EQ(info->keyframe_count, 2);
-  EXPECT_EQ(info->visual_keyframe_count, 1);  // counted by the migration
-  absl::StatusOr<Page<Keyframe>> page = (*store)->ListKeyframes("office", {10, ""});
-  ASSERT_TRUE(page.ok()) << page.status();
-  ASSERT_EQ(page->items.size(), 2u);
-  EXPECT_TRUE(page->items[0].features.empty());
-  EXPECT_EQ(page->items[1].features, visual.features);
-  EXPECT_EQ(page->items[1].camera_id, "robot-a/camera");
-  EXPECT_FALSE(page->items[1].camera.known());  // stored before intrinsics were
-  // The old request id still replays; a new keyframe keeps its intrinsics.
-  EXPECT_TRUE((*store)->AddKeyframes("office", {"v4-kf", 9}, {laser, visual}, t0)->replayed);
-  Keyframe with_camera = visual;
-  with_camera.id = 3;
-  with_camera.camera = {640, 480, 525.0, 526.5, 319.5, 239.25, {0.1, -0.2, 0.001, 0.002, 0.03}};
-  ASSERT_TRUE((*store)->AddKeyframes("office", {}, {with_camera}, t0).ok());
-  page = (*store)->ListKeyframes("office", {10, ""});
-  ASSERT_TRUE(page.ok()) << page.status();
-  ASSERT_EQ(page->items.size(), 3u);
-  EXPECT_EQ(page->items[2].camera, with_camera.camera);
-  EXPECT_EQ((*store)->GetMap("office")->visual_keyframe_count, 2);
+  testing::ExpectVersion4RowsMigrated(store->get(), k, t0);
 }
 
 // A features blob that is not a whole number of records is DATA_LOSS naming

@@ -12,10 +12,7 @@
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
-#include "libs/semantic_map/sqlite_map_store.h"
-#include "libs/semantic_map/test_util.h"
-#include "services/map/map_service.h"
-#include "services/runtime/service_host.h"
+#include "services/map/map_service_test_host.h"
 
 namespace signmap::map_service {
 namespace {
@@ -54,43 +51,12 @@ v1::Keyframe VisualKeyframe(int64_t id, int features) {
 
 class MapServiceKeyframesTest : public ::testing::Test {
  protected:
-  MapServiceKeyframesTest() : log_("map_test", runtime::LogLevel::kWarn, [](const std::string&) {}) {}
-
-  void Start(MapServiceOptions options) {
-    ASSERT_TRUE(options.Validate().ok());
-    dir_ = semantic_map::testing::MakeTempDir();
-    auto store = semantic_map::SqliteMapStore::Open({dir_ + "/map.db"});
-    ASSERT_TRUE(store.ok()) << store.status();
-    store_ = std::move(*store);
-    auto map = semantic_map::SemanticMap::Create(store_.get(), {});
-    ASSERT_TRUE(map.ok());
-    map_ = std::move(*map);
-    service_ = std::make_unique<MapServiceImpl>(map_.get(), options);
-    runtime::ServerOptions server;
-    server.listen_address = "127.0.0.1:0";
-    host_ = std::make_unique<runtime::ServiceHost>(server, &log_);
-    host_->AddService(service_.get(), v1::MapService::service_full_name());
-    ASSERT_TRUE(host_->Start().ok());
-    // Default channel arguments: the client accepts at most 4 MiB.
-    stub_ = v1::MapService::NewStub(grpc::CreateChannel(absl::StrCat("127.0.0.1:", host_->port()),
-                                                        grpc::InsecureChannelCredentials()));
-    v1::CreateMapRequest create;
-    create.set_map_id("office");
-    v1::CreateMapResponse created;
-    ASSERT_TRUE(Call(&v1::MapService::Stub::CreateMap, create, &created).ok());
-  }
-
-  void TearDown() override {
-    if (host_) host_->Shutdown();
-    host_.reset();
-    if (!dir_.empty()) semantic_map::testing::RemoveTree(dir_);
-  }
+  // Default channel arguments: the client accepts at most 4 MiB.
+  void Start(MapServiceOptions options) { ASSERT_TRUE(server_.Start(options, "office").ok()); }
 
   template <typename Method, typename Request, typename Response>
   grpc::Status Call(Method method, const Request& request, Response* response) {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
-    return ((*stub_).*method)(&context, request, response);
+    return server_.Call(method, request, response, 30);
   }
 
   grpc::Status Put(const std::vector<v1::Keyframe>& keyframes) {
@@ -128,13 +94,7 @@ class MapServiceKeyframesTest : public ::testing::Test {
     return response.map();
   }
 
-  runtime::JsonLogger log_;
-  std::string dir_;
-  std::unique_ptr<semantic_map::SqliteMapStore> store_;
-  std::unique_ptr<semantic_map::SemanticMap> map_;
-  std::unique_ptr<MapServiceImpl> service_;
-  std::unique_ptr<runtime::ServiceHost> host_;
-  std::unique_ptr<v1::MapService::Stub> stub_;
+  testing::MapServiceTestHost server_;
 };
 
 // 12 keyframes with the most features each (10,000; ~600 kB encoded) are

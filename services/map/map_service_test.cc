@@ -10,9 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "libs/semantic_map/sqlite_map_store.h"
-#include "libs/semantic_map/test_util.h"
-#include "services/runtime/service_host.h"
+#include "services/map/map_service_test_host.h"
 
 namespace signmap::map_service {
 namespace {
@@ -33,43 +31,14 @@ v1::TextObservation Read(const std::string& text, double x, double y = 1.0) {
 
 class MapServiceTest : public ::testing::Test {
  protected:
-  MapServiceTest() : log_("map_test", runtime::LogLevel::kWarn, [](const std::string&) {}) {}
-
   void SetUp() override {
-    dir_ = semantic_map::testing::MakeTempDir();
-    auto store = semantic_map::SqliteMapStore::Open({dir_ + "/map.db"});
-    ASSERT_TRUE(store.ok()) << store.status();
-    store_ = std::move(*store);
-    auto map = semantic_map::SemanticMap::Create(store_.get(), {});
-    ASSERT_TRUE(map.ok());
-    map_ = std::move(*map);
-    service_ = std::make_unique<MapServiceImpl>(map_.get());
-    runtime::ServerOptions options;
-    options.listen_address = "127.0.0.1:0";
-    host_ = std::make_unique<runtime::ServiceHost>(options, &log_);
-    host_->AddService(service_.get(), v1::MapService::service_full_name());
-    ASSERT_TRUE(host_->Start().ok());
-    stub_ = v1::MapService::NewStub(grpc::CreateChannel(absl::StrCat("127.0.0.1:", host_->port()),
-                                                        grpc::InsecureChannelCredentials()));
-    v1::CreateMapRequest create;
-    create.set_map_id("office");
-    create.mutable_map()->set_display_name("Office, 2nd floor");
-    v1::CreateMapResponse created;
-    ASSERT_TRUE(Call(&v1::MapService::Stub::CreateMap, create, &created).ok());
-    EXPECT_EQ(created.map().name(), "maps/office");
-  }
-
-  void TearDown() override {
-    host_->Shutdown();
-    host_.reset();
-    semantic_map::testing::RemoveTree(dir_);
+    ASSERT_TRUE(server_.Start({}, "office", "Office, 2nd floor").ok());
+    EXPECT_EQ(server_.created_map().name(), "maps/office");
   }
 
   template <typename Method, typename Request, typename Response>
   grpc::Status Call(Method method, const Request& request, Response* response) {
-    grpc::ClientContext context;
-    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
-    return ((*stub_).*method)(&context, request, response);
+    return server_.Call(method, request, response, 10);
   }
 
   grpc::Status Add(const std::vector<v1::TextObservation>& reads,
@@ -103,13 +72,7 @@ class MapServiceTest : public ::testing::Test {
     return {response.matches().begin(), response.matches().end()};
   }
 
-  runtime::JsonLogger log_;
-  std::string dir_;
-  std::unique_ptr<semantic_map::SqliteMapStore> store_;
-  std::unique_ptr<semantic_map::SemanticMap> map_;
-  std::unique_ptr<MapServiceImpl> service_;
-  std::unique_ptr<runtime::ServiceHost> host_;
-  std::unique_ptr<v1::MapService::Stub> stub_;
+  testing::MapServiceTestHost server_;
 };
 
 TEST_F(MapServiceTest, PartialReadsAtOnePlaceBecomeJohnSmith) {
