@@ -4,7 +4,7 @@
 #                       RGB-D, simulator); adds the data-set readers and the renderer.
 signmap_cc_library(
   NAME vision
-  HDRS orb_extractor.h matcher.h
+  HDRS orb_extractor.h matcher.h test_images.h
   SRCS orb_extractor.cc matcher.cc
   DEPS absl::status absl::statusor absl::strings opencv_core opencv_imgproc opencv_features2d
 )

@@ -9,21 +9,12 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "libs/vision/test_images.h"
+
 namespace signmap::vision {
 namespace {
 
-cv::Mat Texture(uint64_t seed) {
-  cv::RNG rng(seed);
-  cv::Mat img(480, 640, CV_8UC1);
-  rng.fill(img, cv::RNG::UNIFORM, 0, 255);
-  cv::GaussianBlur(img, img, cv::Size(0, 0), 3.0);
-  for (int i = 0; i < 300; ++i) {
-    const cv::Point p(rng.uniform(0, 640), rng.uniform(0, 480));
-    cv::rectangle(img, cv::Rect(p, cv::Size(rng.uniform(6, 40), rng.uniform(6, 40))),
-                  cv::Scalar(rng.uniform(0, 255)), cv::FILLED);
-  }
-  return img;
-}
+cv::Mat Texture(uint64_t seed) { return testing::RandomTexture(seed); }
 
 TEST(GeometricConstraintTest, ScoresMatchEquation3ByHand) {
   // Three points, B = A shifted: all distances agree, r = 1, W(i) = Σ 1/(1+d).

@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "libs/datasets/tum_rgbd.h"
+#include "libs/vision/test_images.h"
 
 namespace signmap::vision {
 namespace {
@@ -27,19 +28,7 @@ cv::Mat Checkerboard(int d) {
   return img;
 }
 
-// Random texture: blurred noise plus random filled rectangles (many corners).
-cv::Mat Texture(uint64_t seed) {
-  cv::RNG rng(seed);
-  cv::Mat img(480, 640, CV_8UC1);
-  rng.fill(img, cv::RNG::UNIFORM, 0, 255);
-  cv::GaussianBlur(img, img, cv::Size(0, 0), 3.0);
-  for (int i = 0; i < 300; ++i) {
-    const cv::Point p(rng.uniform(0, 640), rng.uniform(0, 480));
-    cv::rectangle(img, cv::Rect(p, cv::Size(rng.uniform(6, 40), rng.uniform(6, 40))),
-                  cv::Scalar(rng.uniform(0, 255)), cv::FILLED);
-  }
-  return img;
-}
+cv::Mat Texture(uint64_t seed) { return testing::RandomTexture(seed); }
 
 TEST(OrbExtractorTest, VarianceOfCheckerboardIsExact) {
   for (int d : {10, 30, 50}) EXPECT_NEAR(GreyVariance(Checkerboard(d)), d * d, 1e-6) << d;
