@@ -13,3 +13,9 @@ signmap_cc_binary(NAME ocr_fleet_bench SRCS ocr_fleet_bench.cc ocr_bench_frames.
 target_compile_definitions(ocr_fleet_bench PRIVATE
   SIGNMAP_OCR_SERVICE_BINARY="$<TARGET_FILE:signmap-ocr-service>")
 add_dependencies(ocr_fleet_bench signmap-ocr-service)
+
+# Per-frame CPU profile of the ocr-service's default read on the evaluation's
+# door-area frames: DB passes, second-look windows, recognizer calls; two
+# configurations interleaved frame by frame for A/B under the same load.
+signmap_cc_binary(NAME ocr_latency_profile SRCS ocr_latency_profile.cc
+  DEPS signmap::ocr signmap::ocr_pipeline signmap::eval absl::strings)

@@ -73,6 +73,18 @@ signmap_cc_test(
   TIMEOUT 300
 )
 
+# The second look's plate cues on simulator frames the former cues missed
+# (a light plate with legs of wall below it, seed 5 f332), and that frame
+# with the plate painted out. Needs the models; a binary of its own to keep
+# each under a minute.
+signmap_cc_test(
+  NAME ocr_plate_cue_frames_test
+  SRCS plate_cue_frames_test.cc
+  DEPS signmap::ocr signmap::eval opencv_imgproc
+  LABELS models
+  TIMEOUT 300
+)
+
 # Per-call timings on one core: DB detection at several input sizes and
 # recognition per crop width.
 signmap_cc_binary(

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
@@ -19,6 +20,13 @@ namespace {
 // PP-OCR detector normalisation, BGR order. The converter folded 1/std into
 // the first Conv, so the input blob is only (pixel/255 - mean).
 const cv::Scalar kMeanBgr255(0.485 * 255.0, 0.456 * 255.0, 0.406 * 255.0);
+
+// CPU time of the calling thread [ms].
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 int RoundToMultipleOf32(int v) {
   return std::max(32, static_cast<int>(std::lround(v / 32.0)) * 32);
@@ -362,7 +370,9 @@ absl::StatusOr<std::vector<TextRegion>> DbDetector::DetectScaled(bool second_loo
                                                                  const cv::Mat& image,
                                                                  double max_scale,
                                                                  cv::Mat* prob_out,
-                                                                 cv::Point2f* scale_out) const {
+                                                                 cv::Point2f* scale_out,
+                                                                 DbDetectStats* stats) const {
+  const double cpu0 = stats != nullptr ? ThreadCpuMs() : 0.0;
   const cv::Size size = second_look ? second_size_ : input_size_;
   // Fit the image into the network input, keeping its aspect ratio; pad with
   // the mean colour, which normalises to 0 like the network's own padding.
@@ -373,7 +383,9 @@ absl::StatusOr<std::vector<TextRegion>> DbDetector::DetectScaled(bool second_loo
   cv::Mat padded(size, CV_8UC3, kMeanBgr255);
   cv::resize(image, padded(cv::Rect(0, 0, rw, rh)), cv::Size(rw, rh), 0, 0,
              scale < 1.0 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  const double cpu1 = stats != nullptr ? ThreadCpuMs() : 0.0;
   ASSIGN_OR_RETURN(const cv::Mat prob, RunNet(second_look, padded));
+  const double cpu2 = stats != nullptr ? ThreadCpuMs() : 0.0;
   const cv::Mat map = prob(cv::Rect(0, 0, rw, rh));
   ASSIGN_OR_RETURN(std::vector<TextRegion> regions, DbPostProcess(map, options_.post_process));
   const float sx = static_cast<float>(image.cols) / rw;
@@ -386,12 +398,23 @@ absl::StatusOr<std::vector<TextRegion>> DbDetector::DetectScaled(bool second_loo
   }
   if (prob_out != nullptr) *prob_out = map;
   if (scale_out != nullptr) *scale_out = cv::Point2f(1.0f / sx, 1.0f / sy);
+  if (stats != nullptr) {
+    if (second_look) {
+      ++stats->second_look_inferences;
+    } else {
+      ++stats->first_pass_inferences;
+      stats->first_pass_input_px = size;
+      stats->first_pass_net_ms += cpu2 - cpu1;
+      stats->first_pass_post_ms += (cpu1 - cpu0) + (ThreadCpuMs() - cpu2);
+    }
+  }
   return regions;
 }
 
 absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, cv::Point2f scale,
-                                    std::vector<TextRegion>* found) const {
+                                    std::vector<TextRegion>* found, DbDetectStats* stats) const {
   const DbSecondLookOptions& look = options_.second_look;
+  const double cues_cpu0 = stats != nullptr ? ThreadCpuMs() : 0.0;
   std::vector<SecondLookCue> cues;
   // Plate cues of every doorplate filter run; a plate found by an earlier
   // run again (overlap > 0.8 of the smaller box) is not repeated.
@@ -441,21 +464,30 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
     }
   }
   const std::vector<cv::Rect> windows = SecondLookWindows(cues, *found, frame.size(), look);
+  if (stats != nullptr) {
+    stats->plate_cues = static_cast<int>(plate_cues_end);
+    stats->small_box_cues = static_cast<int>(small.size());
+    stats->weak_cues = static_cast<int>(cues.size() - plate_cues_end - small.size());
+    stats->window_sizes_px.clear();
+    for (const cv::Rect& w : windows) stats->window_sizes_px.push_back(w.size());
+    stats->cues_ms += ThreadCpuMs() - cues_cpu0;
+  }
   if (windows.empty()) {
     // No doorplate cue was looked at: only light plates remain, on a frame
     // without boxes.
     if (found->empty() && look.ink_fallback_max_plate_height_px > 0.0f) {
-      RETURN_IF_ERROR(PlateInkFallback(frame, cues, windows, found));
+      RETURN_IF_ERROR(PlateInkFallback(frame, cues, windows, found, stats));
       SortReadingOrder(found);
     }
     return absl::OkStatus();
   }
+  const double look_cpu0 = stats != nullptr ? ThreadCpuMs() : 0.0;
   std::vector<TextRegion> added;
   std::vector<bool> replaced(found->size(), false);
   for (const cv::Rect& window : windows) {
     ASSIGN_OR_RETURN(std::vector<TextRegion> regions,
                      DetectScaled(/*second_look=*/true, frame(window), look.max_upscale, nullptr,
-                                  nullptr));
+                                  nullptr, stats));
     for (TextRegion& r : regions) {
       for (cv::Point2f& p : r.quad_px) p += cv::Point2f(window.x, window.y);
       // A line the first pass found already is not added twice, unless the
@@ -484,9 +516,10 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
     if (!replaced[i]) merged.push_back((*found)[i]);
   }
   merged.insert(merged.end(), added.begin(), added.end());
+  if (stats != nullptr) stats->second_look_ms += ThreadCpuMs() - look_cpu0;
   if (look.ink_fallback_max_plate_height_px > 0.0f &&
       (merged.empty() || look.ink_fallback_beside_boxes)) {
-    RETURN_IF_ERROR(PlateInkFallback(frame, cues, windows, &merged));
+    RETURN_IF_ERROR(PlateInkFallback(frame, cues, windows, &merged, stats));
   }
   SortReadingOrder(&merged);
   *found = std::move(merged);
@@ -496,8 +529,12 @@ absl::Status DbDetector::SecondLook(const cv::Mat& frame, const cv::Mat& prob, c
 absl::Status DbDetector::PlateInkFallback(const cv::Mat& frame,
                                           const std::vector<SecondLookCue>& cues,
                                           const std::vector<cv::Rect>& windows,
-                                          std::vector<TextRegion>* found) const {
+                                          std::vector<TextRegion>* found,
+                                          DbDetectStats* stats) const {
   const DbSecondLookOptions& look = options_.second_look;
+  const double cpu0 = stats != nullptr ? ThreadCpuMs() : 0.0;
+  const size_t found_before = found->size();
+  if (stats != nullptr) stats->ink_fallback_ran = true;
   const bool has_boxes = !found->empty();
   // A box of `found` on the plate (overlap over the smaller box).
   const auto overlapped = [&](const cv::Rect2f& plate) {
@@ -551,17 +588,29 @@ absl::Status DbDetector::PlateInkFallback(const cv::Mat& frame,
     found->insert(found->end(), lines.begin(), lines.end());
     break;  // one plate at most: the fallback is a last resort
   }
+  if (stats != nullptr) {
+    stats->ink_fallback_lines += static_cast<int>(found->size() - found_before);
+    stats->ink_fallback_ms += ThreadCpuMs() - cpu0;
+  }
   return absl::OkStatus();
 }
 
 absl::StatusOr<std::vector<TextRegion>> DbDetector::Detect(const cv::Mat& bgr) const {
+  return DetectWithStats(bgr, nullptr);
+}
+
+absl::StatusOr<std::vector<TextRegion>> DbDetector::DetectWithStats(const cv::Mat& bgr,
+                                                                    DbDetectStats* stats) const {
+  const double cpu0 = stats != nullptr ? ThreadCpuMs() : 0.0;
+  if (stats != nullptr) *stats = DbDetectStats();
   ASSIGN_OR_RETURN(const cv::Mat frame, ToBgr8(bgr, options_.max_frame_side_px));
   cv::Mat prob;
   cv::Point2f scale;
   ASSIGN_OR_RETURN(std::vector<TextRegion> regions,
                    DetectScaled(/*second_look=*/false, frame,
-                                std::numeric_limits<double>::infinity(), &prob, &scale));
-  if (!second_size_.empty()) RETURN_IF_ERROR(SecondLook(frame, prob, scale, &regions));
+                                std::numeric_limits<double>::infinity(), &prob, &scale, stats));
+  if (!second_size_.empty()) RETURN_IF_ERROR(SecondLook(frame, prob, scale, &regions, stats));
+  if (stats != nullptr) stats->total_ms = ThreadCpuMs() - cpu0;
   return regions;
 }
 

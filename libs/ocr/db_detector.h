@@ -173,6 +173,26 @@ struct DbDetectorOptions {
   absl::Status Validate() const;
 };
 
+// What one Detect() call did and what it cost (profiling; DetectWithStats).
+// Times are CPU time of the calling thread [ms] (CLOCK_THREAD_CPUTIME_ID).
+struct DbDetectStats {
+  int first_pass_inferences = 0;   // 0 or 1
+  cv::Size first_pass_input_px;    // network input of the first pass
+  int second_look_inferences = 0;  // one per second-look window
+  std::vector<cv::Size> window_sizes_px;  // each window in frame px
+  int plate_cues = 0;              // doorplate-filter candidates (all runs, deduplicated)
+  int weak_cues = 0;               // weak first-pass blobs
+  int small_box_cues = 0;          // small first-pass boxes
+  bool ink_fallback_ran = false;   // PlateInkFallback was called
+  int ink_fallback_lines = 0;      // boxes it added
+  double first_pass_net_ms = 0.0;  // blob + forward of the first pass
+  double first_pass_post_ms = 0.0; // resize + DB post-processing of the first pass
+  double cues_ms = 0.0;            // doorplate filter runs + weak cues + windows
+  double second_look_ms = 0.0;     // all second-look windows (net + post-processing)
+  double ink_fallback_ms = 0.0;
+  double total_ms = 0.0;
+};
+
 // Thread safety: Detect() may be called from several threads; the calls are
 // serialized on one internal mutex (an OpenCV Net is not re-entrant). For
 // parallel detection, create one DbDetector per worker thread.
@@ -213,6 +233,9 @@ class DbDetector final : public TextDetector {
                                                             const DbDetectorOptions& options = {});
 
   absl::StatusOr<std::vector<TextRegion>> Detect(const cv::Mat& bgr) const override;
+  // Detect() that also fills `stats` (when not null) with what it did.
+  absl::StatusOr<std::vector<TextRegion>> DetectWithStats(const cv::Mat& bgr,
+                                                          DbDetectStats* stats) const;
   std::string_view name() const override { return "ppocr_v4_db"; }
 
   // The network input size actually used (after rounding to multiples of 32).
@@ -238,12 +261,13 @@ class DbDetector final : public TextDetector {
   // the scale (map px per image px).
   absl::StatusOr<std::vector<TextRegion>> DetectScaled(bool second_look, const cv::Mat& image,
                                                        double max_scale, cv::Mat* prob_out,
-                                                       cv::Point2f* scale_out) const;
+                                                       cv::Point2f* scale_out,
+                                                       DbDetectStats* stats) const;
   // The second look on a frame whose first pass gave `found` (frame px)
   // from the probability map `prob` (first-pass map px = frame px * scale).
   // Appends its regions to `found`.
   absl::Status SecondLook(const cv::Mat& frame, const cv::Mat& prob, cv::Point2f scale,
-                          std::vector<TextRegion>* found) const;
+                          std::vector<TextRegion>* found, DbDetectStats* stats) const;
 
   // The ink fallback (DbSecondLookOptions::ink_fallback_max_plate_height_px):
   // appends to `found` the ink lines of the first candidate plate that holds
@@ -251,7 +275,7 @@ class DbDetector final : public TextDetector {
   // `found` overlaps, then (only when `found` is empty) light plates.
   absl::Status PlateInkFallback(const cv::Mat& frame, const std::vector<SecondLookCue>& cues,
                                 const std::vector<cv::Rect>& windows,
-                                std::vector<TextRegion>* found) const;
+                                std::vector<TextRegion>* found, DbDetectStats* stats) const;
 
   const DbDetectorOptions options_;
   const cv::Size input_size_;

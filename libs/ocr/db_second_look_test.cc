@@ -63,6 +63,7 @@ class DbSecondLookFramesTest : public ::testing::Test {
       o.second_look.ink_fallback_min_rectangularity = 0.0f;
       o.second_look.ink_fallback_max_chroma = 255.0;
       o.second_look.light_plate.spur_px = 1;
+      o.second_look.light_plate.trim_fraction = 0.0f;  // the later protrusion trim
       o.second_look.light_plate.max_chroma = 255.0;
       absl::StatusOr<std::unique_ptr<DbDetector>> made = DbDetector::Create(
           JoinModelPath(ResolveModelDir(), kPpocrDetModelFile), o);
@@ -340,6 +341,51 @@ TEST_F(DbSecondLookFramesTest, LightPlateWithWallSpecksAroundItIsRead) {
   ASSERT_TRUE(lights.ok()) << lights.status();
   ASSERT_EQ(lights->size(), 1u);
   EXPECT_GE(BoxIoU4((*lights)[0].quad_px, f.Target().plate_quad), 0.5);
+}
+
+// DetectWithStats reports the network passes a frame cost (profiling the
+// per-frame latency, bench/ocr_latency_profile.cc) and finds the same boxes
+// as Detect. Seed 3 frame 0 (hotel5 501, easy): the first pass reads the
+// plate, so the plate cue is covered and no second-look window runs. Seed 3
+// frame 28 (515, hard; see InkFallbackReadsAPlateBesideOtherText): the
+// plate cue gets a window, DB sees no text in it, and the ink fallback adds
+// one line.
+TEST_F(DbSecondLookFramesTest, StatsCountTheNetworkPassesOfAFrame) {
+  const DbDetector* now = Detector(/*former_cues=*/false);
+  ASSERT_TRUE(now);
+  {
+    const eval::DoorFrame f = Frame(3, 0);
+    ASSERT_EQ(f.Target().lines.at(0), "501");
+    DbDetectStats stats;
+    absl::StatusOr<std::vector<TextRegion>> with = now->DetectWithStats(f.bgr, &stats);
+    absl::StatusOr<std::vector<TextRegion>> plain = now->Detect(f.bgr);
+    ASSERT_TRUE(with.ok() && plain.ok());
+    ASSERT_EQ(with->size(), plain->size());
+    for (size_t k = 0; k < with->size(); ++k) {
+      EXPECT_GT(BoxIoU4((*with)[k].quad_px, (*plain)[k].quad_px), 0.99);
+    }
+    EXPECT_EQ(stats.first_pass_inferences, 1);
+    EXPECT_EQ(stats.first_pass_input_px, cv::Size(480, 352));
+    EXPECT_GE(stats.plate_cues, 1);
+    EXPECT_EQ(stats.second_look_inferences, 0);
+    EXPECT_TRUE(stats.window_sizes_px.empty());
+    EXPECT_EQ(stats.ink_fallback_lines, 0);
+    EXPECT_GT(stats.first_pass_net_ms, 0.0);
+    EXPECT_GE(stats.total_ms, stats.first_pass_net_ms + stats.cues_ms);
+  }
+  {
+    const eval::DoorFrame f = Frame(3, 28);
+    ASSERT_EQ(f.Target().lines.at(0), "515");
+    DbDetectStats stats;
+    absl::StatusOr<std::vector<TextRegion>> with = now->DetectWithStats(f.bgr, &stats);
+    ASSERT_TRUE(with.ok());
+    EXPECT_EQ(stats.first_pass_inferences, 1);
+    EXPECT_GE(stats.second_look_inferences, 1);
+    EXPECT_EQ(stats.window_sizes_px.size(), static_cast<size_t>(stats.second_look_inferences));
+    EXPECT_TRUE(stats.ink_fallback_ran);
+    EXPECT_EQ(stats.ink_fallback_lines, 1);
+    EXPECT_GT(stats.second_look_ms, 0.0);
+  }
 }
 
 }  // namespace

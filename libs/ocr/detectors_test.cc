@@ -338,6 +338,7 @@ TEST(FindLightPlatesTest, SpecksAboveAndBelowDoNotHideThePlate) {
   }
   LightPlateOptions no_opening;
   no_opening.spur_px = 1;
+  no_opening.trim_fraction = 0.0f;  // the protrusion trim also cuts these spurs off
   const absl::StatusOr<std::vector<TextRegion>> before = FindLightPlates(frame, no_opening);
   ASSERT_TRUE(before.ok()) << before.status();
   EXPECT_TRUE(before->empty()) << "found without the opening: the test is stale";
@@ -345,6 +346,33 @@ TEST(FindLightPlatesTest, SpecksAboveAndBelowDoNotHideThePlate) {
   ASSERT_TRUE(plates.ok()) << plates.status();
   ASSERT_EQ(plates->size(), 1u);
   EXPECT_GE(testing::QuadIoU((*plates)[0].quad_px, RectToQuad(cv::Rect2f(plate))), 0.6);
+}
+
+// Light wall reaching through gaps in a blurred plate's bottom border grows
+// legs under the plate's blob (seed 5 f332: 8 px wide legs under a 50 px
+// plate, rectangularity 0.65): too wide for the spur opening, they are cut
+// off as rows holding less than half of the widest row, and the plate is
+// found.
+TEST(FindLightPlatesTest, LightLegsBelowThePlateAreTrimmed) {
+  const cv::Rect plate(300, 220, 46, 30);
+  cv::Mat frame = LightPlateFrame(cv::Scalar(225, 235, 235), plate);
+  for (const int x : {308, 330}) {
+    frame(cv::Rect(x, plate.y + plate.height - 2, 8, 16)).setTo(cv::Scalar(215, 222, 222));
+  }
+  LightPlateOptions no_trim;
+  no_trim.trim_fraction = 0.0f;
+  const absl::StatusOr<std::vector<TextRegion>> before = FindLightPlates(frame, no_trim);
+  ASSERT_TRUE(before.ok()) << before.status();
+  EXPECT_TRUE(before->empty()) << "found without the trim: the test is stale";
+  const absl::StatusOr<std::vector<TextRegion>> plates = FindLightPlates(frame);
+  ASSERT_TRUE(plates.ok()) << plates.status();
+  ASSERT_EQ(plates->size(), 1u);
+  EXPECT_GE(testing::QuadIoU((*plates)[0].quad_px, RectToQuad(cv::Rect2f(plate))), 0.6);
+  LightPlateOptions bad;
+  bad.trim_fraction = 1.0f;
+  const absl::Status s = FindLightPlates(frame, bad).status();
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(s.message(), HasSubstr("trim_fraction"));
 }
 
 TEST(PlateInkLinesTest, BadInputIsInvalidArgument) {

@@ -217,6 +217,9 @@ absl::Status LightPlateOptions::Validate() const {
   if (!(min_contrast > 0.0) || !std::isfinite(min_contrast)) return bad("min_contrast", "must be > 0");
   if (bridge_px < 1 || bridge_px > 64) return bad("bridge_px", "must be in [1, 64]");
   if (spur_px < 1 || spur_px > 64) return bad("spur_px", "must be in [1, 64]");
+  if (!(trim_fraction >= 0.0f && trim_fraction < 1.0f)) {
+    return bad("trim_fraction", "must be in [0, 1)");
+  }
   if (!(max_chroma >= 0.0 && max_chroma <= 255.0)) return bad("max_chroma", "must be in [0, 255]");
   if (!(min_area_px > 0.0 && max_area_px >= min_area_px)) {
     return bad("min_area_px/max_area_px", "must satisfy 0 < min <= max");
@@ -358,6 +361,41 @@ double QuadChroma(const cv::Mat& bgr, const std::array<cv::Point2f, 4>& quad) {
   return cv::countNonZero(mask) > 0 ? cv::mean(chroma, mask)[0] : 0.0;
 }
 
+namespace {
+
+// The blob of `contour` without its protrusions above and below: rows at
+// its top and bottom end that hold less than `fraction` of its widest row
+// are cut off; the outer contour of the largest remaining part. Empty when
+// nothing is left.
+std::vector<cv::Point> TrimProtrusions(const std::vector<cv::Point>& contour, float fraction) {
+  const cv::Rect box = cv::boundingRect(contour);
+  cv::Mat mask = cv::Mat::zeros(box.size(), CV_8U);
+  cv::drawContours(mask, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255),
+                   cv::FILLED, cv::LINE_8, cv::noArray(), 0, -box.tl());
+  cv::Mat rows;
+  cv::reduce(mask, rows, 1, cv::REDUCE_SUM, CV_32S);  // 255 x pixels per row
+  double row_max = 0;
+  cv::minMaxLoc(rows, nullptr, &row_max);
+  int y0 = 0, y1 = mask.rows - 1;
+  while (y0 < y1 && rows.at<int>(y0) < fraction * row_max) ++y0;
+  while (y1 > y0 && rows.at<int>(y1) < fraction * row_max) --y1;
+  const cv::Mat kept = mask.rowRange(y0, y1 + 1).clone();
+  std::vector<std::vector<cv::Point>> parts;
+  cv::findContours(kept, parts, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  std::vector<cv::Point> best;
+  double best_area = 0;
+  for (std::vector<cv::Point>& part : parts) {
+    const double a = cv::contourArea(part);
+    if (a <= best_area) continue;
+    best_area = a;
+    best = std::move(part);
+  }
+  for (cv::Point& p : best) p += box.tl() + cv::Point(0, y0);
+  return best;
+}
+
+}  // namespace
+
 absl::StatusOr<std::vector<TextRegion>> FindLightPlates(const cv::Mat& image,
                                                         const LightPlateOptions& o) {
   RETURN_IF_ERROR(o.Validate());
@@ -394,15 +432,27 @@ absl::StatusOr<std::vector<TextRegion>> FindLightPlates(const cv::Mat& image,
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(light, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   std::vector<TextRegion> plates;
-  for (const std::vector<cv::Point>& contour : contours) {
-    const double area = cv::contourArea(contour);
+  for (std::vector<cv::Point> contour : contours) {
+    double area = cv::contourArea(contour);
     if (area < o.min_area_px || area > o.max_area_px) continue;
-    const cv::RotatedRect rect = cv::minAreaRect(contour);
+    cv::RotatedRect rect = cv::minAreaRect(contour);
+    double rectangularity = area / std::max(1.0f, rect.size.area());
+    if (rectangularity < o.min_rectangularity && o.trim_fraction > 0.0f) {
+      // Protrusions wider than spur_px (light wall reaching through gaps
+      // in a blurred border): cut them off, then judge the blob again.
+      std::vector<cv::Point> trimmed = TrimProtrusions(contour, o.trim_fraction);
+      if (trimmed.size() >= 4) {
+        contour = std::move(trimmed);
+        area = cv::contourArea(contour);
+        if (area < o.min_area_px) continue;
+        rect = cv::minAreaRect(contour);
+        rectangularity = area / std::max(1.0f, rect.size.area());
+      }
+    }
     const std::array<cv::Point2f, 4> quad = RotatedRectToQuad(rect);
     const double w = cv::norm(quad[1] - quad[0]);
     const double h = cv::norm(quad[3] - quad[0]);
     if (h <= 0 || w / h < o.min_aspect || w / h > o.max_aspect) continue;
-    const double rectangularity = area / std::max(1.0f, rect.size.area());
     if (rectangularity < o.min_rectangularity) continue;
     if (!chroma.empty()) {
       // Mean chroma of the blob's light pixels (text and border excluded).

@@ -161,6 +161,13 @@ struct LightPlateOptions {
   // made a blurred plate's blob 60 % taller than the plate and not
   // rectangular); light areas at least this wide survive (1 disables).
   int spur_px = 7;  // [1, 64]
+  // A blob that is not rectangular enough is judged again without its
+  // protrusions above and below: rows at its top and bottom end holding
+  // less than trim_fraction of its widest row are cut off. Light wall
+  // reaching through gaps in a blurred plate's bottom border grew two 8 px
+  // wide legs under a 51 px plate (seed 5 f332: rectangularity 0.65 with
+  // them, 0.85 without). 0 disables.
+  float trim_fraction = 0.5f;  // [0, 1)
   // Blob limits: area of the filled outer contour [px²], width / height of
   // its minimum-area rectangle, and contour area / rectangle area.
   double min_area_px = 300.0, max_area_px = 12000.0;

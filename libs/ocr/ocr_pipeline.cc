@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <numeric>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 
 #include "absl/strings/str_cat.h"
@@ -64,6 +66,12 @@ absl::Status PipelineOptions::Validate() const {
     if (!(m >= 0.0f) || !std::isfinite(m)) {
       return absl::InvalidArgumentError("reread_margin_ratios: each must be >= 0");
     }
+  }
+  if (reread_agreeing_reads != 0 && !(reread_agreeing_reads >= 2 && reread_agreeing_reads <= 16)) {
+    return absl::InvalidArgumentError("reread_agreeing_reads must be 0 or in [2, 16]");
+  }
+  if (!(reread_agreeing_min_confidence >= 0.0f && reread_agreeing_min_confidence <= 1.0f)) {
+    return absl::InvalidArgumentError("reread_agreeing_min_confidence must be in [0, 1]");
   }
   for (float f : reread_horizontal_stretches) {
     if (!(f > 0.0f && f <= 8.0f)) {
@@ -161,79 +169,168 @@ absl::StatusOr<std::vector<TextRegion>> OcrPipeline::RunDetector(
   return regions;
 }
 
-absl::StatusOr<Line> OcrPipeline::ReadLine(const cv::Mat& bgr, const Quad& quad,
-                                           const TextRecognizer& recognizer,
-                                           bool digits_only) const {
-  Line line;
-  line.quad_px = quad;
+absl::StatusOr<OcrPipeline::PendingLine> OcrPipeline::FirstRead(
+    const cv::Mat& bgr, const Quad& quad, const TextRecognizer& recognizer,
+    bool digits_only) const {
+  PendingLine line;
+  line.quad = quad;
   auto crop = RectifyQuad(bgr, quad, options_.rectify);
   if (!crop.ok()) return crop.status();
-  absl::StatusOr<RecognizedText> read = ReadCrop(*crop, recognizer, digits_only);
+  line.crop = std::move(*crop);
+  absl::StatusOr<RecognizedText> read = ReadCrop(line.crop, recognizer, digits_only);
   if (!read.ok()) return read.status();
-  RectifyOptions read_rectify = options_.rectify;  // the crop geometry of `read`
+  line.read = std::move(*read);
+  line.read_rectify = options_.rectify;
+  return line;
+}
+
+bool OcrPipeline::WantsReread(const PendingLine& line, bool digits_only) const {
+  return (line.read.text.empty() || line.read.confidence < options_.reread_below_confidence) &&
+         options_.reread_below_confidence > 0.0f && (digits_only || !options_.reread_digits_only);
+}
+
+absl::Status OcrPipeline::Reread(const cv::Mat& bgr, const TextRecognizer& recognizer,
+                                 bool digits_only, PendingLine* line) const {
   const auto uncertain = [this](const RecognizedText& r) {
     return r.text.empty() || r.confidence < options_.reread_below_confidence;
   };
-  if (uncertain(*read) && options_.reread_below_confidence > 0.0f &&
-      (digits_only || !options_.reread_digits_only)) {
-    // Alternative crops of the same quad; the most confident read wins.
-    // Each with the rectification it was cut with (the contrast-stretched
-    // crop has the first crop's geometry).
-    // A horizontally stretched alternative has `x_scale` > 1 (crop columns
-    // per unstretched column).
-    struct Alternative {
-      cv::Mat crop;
-      RectifyOptions rectify;
-      float x_scale = 1.0f;
-    };
-    std::vector<Alternative> alternatives;
-    if (options_.reread_contrast_stretch) {
-      alternatives.push_back({StretchContrast(*crop), options_.rectify});
-    }
-    std::vector<Alternative> bases = {{*crop, options_.rectify}};
-    for (float margin : options_.reread_margin_ratios) {
-      if (margin == options_.rectify.margin_ratio) continue;
-      RectifyOptions r = options_.rectify;
-      r.margin_ratio = margin;
-      if (auto alt = RectifyQuad(bgr, quad, r); alt.ok()) {
-        alternatives.push_back({*alt, r});
-        bases.push_back({*alt, r});
-      }
-    }
-    for (float stretch : options_.reread_horizontal_stretches) {
-      if (stretch == 1.0f) continue;
-      for (const Alternative& base : bases) {
-        const int width = std::max(1, static_cast<int>(std::lround(base.crop.cols * stretch)));
-        if (width > options_.rectify.max_side_px) continue;
-        cv::Mat wide;
-        cv::resize(base.crop, wide, cv::Size(width, base.crop.rows), 0, 0, cv::INTER_LINEAR);
-        alternatives.push_back(
-            {wide, base.rectify, static_cast<float>(width) / std::max(1, base.crop.cols)});
-      }
-    }
-    for (const Alternative& alt : alternatives) {
-      absl::StatusOr<RecognizedText> again = ReadCrop(alt.crop, recognizer, digits_only);
-      if (!again.ok()) return again.status();
-      if (!again->text.empty() && (read->text.empty() || again->confidence > read->confidence)) {
-        for (RecognizedWord& w : again->words) {  // back to unstretched crop columns
-          w.x_begin_px /= alt.x_scale;
-          w.x_end_px /= alt.x_scale;
-        }
-        read = std::move(again);
-        read_rectify = alt.rectify;
-      }
-      if (!uncertain(*read)) break;
+  RecognizedText& read = line->read;
+  const cv::Mat& crop = line->crop;
+  // Alternative crops of the same quad; the most confident read wins.
+  // Each with the rectification it was cut with (the contrast-stretched
+  // crop has the first crop's geometry).
+  // A horizontally stretched alternative has `x_scale` > 1 (crop columns
+  // per unstretched column).
+  struct Alternative {
+    cv::Mat crop;
+    RectifyOptions rectify;
+    float x_scale = 1.0f;
+  };
+  std::vector<Alternative> alternatives;
+  if (options_.reread_contrast_stretch) {
+    alternatives.push_back({StretchContrast(crop), options_.rectify});
+  }
+  std::vector<Alternative> bases = {{crop, options_.rectify}};
+  for (float margin : options_.reread_margin_ratios) {
+    if (margin == options_.rectify.margin_ratio) continue;
+    RectifyOptions r = options_.rectify;
+    r.margin_ratio = margin;
+    if (auto alt = RectifyQuad(bgr, line->quad, r); alt.ok()) {
+      alternatives.push_back({*alt, r});
+      bases.push_back({*alt, r});
     }
   }
-  line.confidence = std::clamp(read->confidence, 0.0f, 1.0f);
-  if (absl::StatusOr<RectifyGeometry> geometry = ComputeRectifyGeometry(quad, read_rectify);
+  for (float stretch : options_.reread_horizontal_stretches) {
+    if (stretch == 1.0f) continue;
+    for (const Alternative& base : bases) {
+      const int width = std::max(1, static_cast<int>(std::lround(base.crop.cols * stretch)));
+      if (width > options_.rectify.max_side_px) continue;
+      cv::Mat wide;
+      cv::resize(base.crop, wide, cv::Size(width, base.crop.rows), 0, 0, cv::INTER_LINEAR);
+      alternatives.push_back(
+          {wide, base.rectify, static_cast<float>(width) / std::max(1, base.crop.cols)});
+    }
+  }
+  // Reads per text, for reread_agreeing_reads.
+  std::map<std::string, int> agreeing;
+  if (!read.text.empty()) agreeing[read.text] = 1;
+  for (const Alternative& alt : alternatives) {
+    absl::StatusOr<RecognizedText> again = ReadCrop(alt.crop, recognizer, digits_only);
+    if (!again.ok()) return again.status();
+    if (!again->text.empty()) ++agreeing[again->text];
+    if (!again->text.empty() && (read.text.empty() || again->confidence > read.confidence)) {
+      for (RecognizedWord& w : again->words) {  // back to unstretched crop columns
+        w.x_begin_px /= alt.x_scale;
+        w.x_end_px /= alt.x_scale;
+      }
+      read = std::move(*again);
+      line->read_rectify = alt.rectify;
+    }
+    if (!uncertain(read)) break;
+    if (options_.reread_agreeing_reads > 0 && !read.text.empty() &&
+        agreeing[read.text] >= options_.reread_agreeing_reads &&
+        read.confidence >= options_.reread_agreeing_min_confidence) {
+      break;
+    }
+  }
+  return absl::OkStatus();
+}
+
+Line OcrPipeline::FinishLine(PendingLine pending) const {
+  Line line;
+  line.quad_px = pending.quad;
+  RecognizedText& read = pending.read;
+  line.confidence = std::clamp(read.confidence, 0.0f, 1.0f);
+  if (absl::StatusOr<RectifyGeometry> geometry =
+          ComputeRectifyGeometry(pending.quad, pending.read_rectify);
       geometry.ok()) {
-    line.words = WordsFromPositions(*read, *geometry);
+    line.words = WordsFromPositions(read, *geometry);
   }
-  line.text = std::move(read->text);
+  line.text = std::move(read.text);
   // No positions from the engine (or none that fit the text): estimate.
-  if (line.words.empty()) line.words = SplitWords(line.text, quad, line.confidence);
+  if (line.words.empty()) line.words = SplitWords(line.text, pending.quad, line.confidence);
   return line;
+}
+
+absl::StatusOr<Line> OcrPipeline::ReadLine(const cv::Mat& bgr, const Quad& quad,
+                                           const TextRecognizer& recognizer,
+                                           bool digits_only) const {
+  absl::StatusOr<PendingLine> line = FirstRead(bgr, quad, recognizer, digits_only);
+  if (!line.ok()) return line.status();
+  if (WantsReread(*line, digits_only)) {
+    if (absl::Status s = Reread(bgr, recognizer, digits_only, &*line); !s.ok()) return s;
+  }
+  return FinishLine(std::move(*line));
+}
+
+absl::StatusOr<std::vector<std::optional<Line>>> OcrPipeline::ReadLines(
+    const cv::Mat& bgr, const std::vector<Quad>& quads, const TextRecognizer& recognizer,
+    bool digits_only, const StopCheck& stop, bool fail_on_bad, size_t* bad_index) const {
+  std::vector<std::optional<Line>> lines(quads.size());
+  const bool gate = digits_only && options_.reread_only_without_confident_line;
+  if (!gate) {
+    for (size_t i = 0; i < quads.size(); ++i) {
+      if (absl::Status s = CheckStop(stop); !s.ok()) return s;
+      absl::StatusOr<Line> line = ReadLine(bgr, quads[i], recognizer, digits_only);
+      if (!line.ok() && line.status().code() == absl::StatusCode::kInvalidArgument) {
+        if (fail_on_bad) {
+          if (bad_index != nullptr) *bad_index = i;
+          return line.status();
+        }
+        continue;  // a degenerate detection is skipped, not fatal for the frame
+      }
+      if (!line.ok()) return line.status();
+      lines[i] = std::move(*line);
+    }
+    return lines;
+  }
+  // First reads of every line, then re-reads only when none is confident.
+  std::vector<std::optional<PendingLine>> pending(quads.size());
+  bool any_confident = false;
+  for (size_t i = 0; i < quads.size(); ++i) {
+    if (absl::Status s = CheckStop(stop); !s.ok()) return s;
+    absl::StatusOr<PendingLine> line = FirstRead(bgr, quads[i], recognizer, digits_only);
+    if (!line.ok() && line.status().code() == absl::StatusCode::kInvalidArgument) {
+      if (fail_on_bad) {
+        if (bad_index != nullptr) *bad_index = i;
+        return line.status();
+      }
+      continue;
+    }
+    if (!line.ok()) return line.status();
+    any_confident |= !line->read.text.empty() &&
+                     line->read.confidence >= options_.reread_below_confidence;
+    pending[i] = std::move(*line);
+  }
+  for (size_t i = 0; i < quads.size(); ++i) {
+    if (!pending[i].has_value()) continue;
+    if (!any_confident && WantsReread(*pending[i], digits_only)) {
+      if (absl::Status s = CheckStop(stop); !s.ok()) return s;
+      if (absl::Status s = Reread(bgr, recognizer, digits_only, &*pending[i]); !s.ok()) return s;
+    }
+    lines[i] = FinishLine(std::move(*pending[i]));
+  }
+  return lines;
 }
 
 absl::StatusOr<RecognizedText> OcrPipeline::ReadCrop(const cv::Mat& crop,
@@ -291,15 +388,18 @@ absl::StatusOr<ReadResult> OcrPipeline::ReadSigns(const cv::Mat& bgr, const Read
   }
 
   const auto t1 = Clock::now();
+  std::vector<Quad> quads;
+  quads.reserve(regions->size());
+  for (const TextRegion& region : *regions) quads.push_back(region.quad_px);
+  // A degenerate detection is skipped, not fatal for the frame.
+  auto read = ReadLines(bgr, quads, **recognizer, options.digits_only, stop,
+                        /*fail_on_bad=*/false, nullptr);
+  if (!read.ok()) return read.status();
   std::vector<Line> lines;
-  for (const TextRegion& region : *regions) {
-    if (absl::Status s = CheckStop(stop); !s.ok()) return s;
-    auto line = ReadLine(bgr, region.quad_px, **recognizer, options.digits_only);
-    // A degenerate detection is skipped, not fatal for the frame.
-    if (!line.ok() && line.status().code() == absl::StatusCode::kInvalidArgument) continue;
-    if (!line.ok()) return line.status();
-    if (line->text.empty()) continue;
-    line->detection_score = region.score;
+  for (size_t i = 0; i < read->size(); ++i) {
+    std::optional<Line>& line = (*read)[i];
+    if (!line.has_value() || line->text.empty()) continue;
+    line->detection_score = (*regions)[i].score;
     lines.push_back(std::move(*line));
   }
   result.timings.recognize_ms = MsSince(t1);
@@ -340,16 +440,15 @@ absl::StatusOr<RecognizeResult> OcrPipeline::RecognizeRegions(const cv::Mat& bgr
   }
   RecognizeResult result;
   result.recognizer_engine = std::string((*recognizer)->name());
-  for (size_t i = 0; i < regions.size(); ++i) {
-    if (absl::Status s = CheckStop(stop); !s.ok()) return s;
-    auto line = ReadLine(bgr, regions[i], **recognizer, options.digits_only);
-    if (!line.ok() && line.status().code() == absl::StatusCode::kInvalidArgument) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("regions[", i, "]: ", line.status().message()));
-    }
-    if (!line.ok()) return line.status();
-    result.lines.push_back(std::move(*line));
+  size_t bad = 0;
+  auto read = ReadLines(bgr, regions, **recognizer, options.digits_only, stop,
+                        /*fail_on_bad=*/true, &bad);
+  if (!read.ok() && read.status().code() == absl::StatusCode::kInvalidArgument) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("regions[", bad, "]: ", read.status().message()));
   }
+  if (!read.ok()) return read.status();
+  for (std::optional<Line>& line : *read) result.lines.push_back(std::move(*line));
   result.timings.recognize_ms = MsSince(t0);
   result.timings.total_ms = result.timings.recognize_ms;
   return result;

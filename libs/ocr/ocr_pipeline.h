@@ -143,6 +143,30 @@ struct PipelineOptions {
   // already tries all nine binarizations (~0.1 s) and would cost that again
   // per alternative crop.
   bool reread_digits_only = true;
+  // Re-reads stop early once this many reads of the line (the first one
+  // included) gave the same non-empty text and the kept read is that text
+  // with a confidence of at least reread_agreeing_min_confidence [0, 1]: a
+  // further alternative would have to out-score an answer the recognizer
+  // has already given twice. 0 disables (re-read until confident or out of
+  // alternatives); otherwise >= 2. Off by default: on the hotel5 door-area
+  // frames (seeds 1, 2, 3, 5; bench/ocr_latency_profile --trace) 2 reads at
+  // >= 0.5 saved only 2-5 % of the recognition time and lost one room number
+  // (seed 3) that a later, more confident alternative had read right.
+  int reread_agreeing_reads = 0;                 // 0 or [2, 16]
+  float reread_agreeing_min_confidence = 0.5f;   // [0, 1]
+  // Digits-only calls (ReadSigns, RecognizeRegions) read every line once
+  // first, and re-read uncertain lines only when no line of the call read
+  // confidently (>= reread_below_confidence) at once. A room-number frame
+  // whose number read cleanly then pays nothing for the junk lines beside
+  // it (a notice board, a door window, an ink-fallback line read as digits:
+  // each of those costs every alternative, up to 10 reads), while a frame
+  // with no confident line still gets every re-read. On the hotel5
+  // door-area frames of seeds 1, 2, 3 and 5 this cut the recognition CPU
+  // per frame by 36-58 % on average (mean 89-118 -> 48-61 ms, loaded
+  // machine) with the same room numbers read exactly on every seed. A
+  // frame with two plates, one read cleanly, leaves the other one's
+  // uncertain read as it is: set false to re-read every uncertain line.
+  bool reread_only_without_confident_line = true;
   // At most this many detected regions are recognized per frame (the
   // highest-scoring ones): a textured wall must not cost seconds.
   int max_regions = 24;  // > 0
@@ -206,8 +230,31 @@ class OcrPipeline {
   absl::StatusOr<std::vector<TextRegion>> RunDetector(const cv::Mat& bgr,
                                                       const ReadOptions& options,
                                                       const TextDetector& detector) const;
+  // A line read once, before any re-read.
+  struct PendingLine {
+    Quad quad;
+    cv::Mat crop;          // the first crop (options_.rectify)
+    RecognizedText read;   // the kept read so far (word x in unstretched crop px)
+    RectifyOptions read_rectify;  // the crop geometry of `read`
+  };
+  absl::StatusOr<PendingLine> FirstRead(const cv::Mat& bgr, const Quad& quad,
+                                        const TextRecognizer& recognizer, bool digits_only) const;
+  // Whether `line` is to be re-read (uncertain, re-reads on for this mode).
+  bool WantsReread(const PendingLine& line, bool digits_only) const;
+  // Re-reads `line` from alternative crops (PipelineOptions::reread_*).
+  absl::Status Reread(const cv::Mat& bgr, const TextRecognizer& recognizer, bool digits_only,
+                      PendingLine* line) const;
+  Line FinishLine(PendingLine line) const;
+  // FirstRead + (when allowed and wanted) Reread + FinishLine.
   absl::StatusOr<Line> ReadLine(const cv::Mat& bgr, const Quad& quad,
                                 const TextRecognizer& recognizer, bool digits_only) const;
+  // Reads `quads` in order; lines[i] empty-optional when quads[i] was
+  // degenerate (INVALID_ARGUMENT from rectification; *bad_index set to the
+  // first such i when bad_index is not null and fail_on_bad: then returns
+  // that error). Applies reread_only_without_confident_line.
+  absl::StatusOr<std::vector<std::optional<Line>>> ReadLines(
+      const cv::Mat& bgr, const std::vector<Quad>& quads, const TextRecognizer& recognizer,
+      bool digits_only, const StopCheck& stop, bool fail_on_bad, size_t* bad_index) const;
   // One recognizer call on a prepared crop (cv::Exception -> INTERNAL).
   absl::StatusOr<RecognizedText> ReadCrop(const cv::Mat& crop, const TextRecognizer& recognizer,
                                           bool digits_only) const;

@@ -286,6 +286,76 @@ TEST(OcrPipelineTest, ConfidentOrGeneralTextReadsAreNotReadAgain) {
   EXPECT_FALSE(bad.Validate().ok());
 }
 
+TEST(OcrPipelineTest, RereadsStopOnceEnoughReadsAgree) {
+  // Never confident ("572" at 0.5 from every crop): all 9 alternatives run.
+  const WidthSensitiveRecognizer* rec = nullptr;
+  ReadOptions digits;
+  digits.digits_only = true;
+  auto all = WidthPipeline(1000, &rec);
+  ASSERT_TRUE(all->RecognizeRegions(kFrame, {RectQuad(100, 100, 100, 20)}, digits).ok());
+  EXPECT_EQ(rec->calls, 10);
+  // Two agreeing reads at >= 0.5: the first and the contrast-stretched one.
+  PipelineOptions agree;
+  agree.reread_agreeing_reads = 2;
+  agree.reread_agreeing_min_confidence = 0.5f;
+  auto early = WidthPipeline(1000, &rec, agree);
+  auto r = early->RecognizeRegions(kFrame, {RectQuad(100, 100, 100, 20)}, digits);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->lines[0].text, "572");
+  EXPECT_EQ(rec->calls, 2);
+  // Agreement below the minimum confidence does not stop.
+  agree.reread_agreeing_min_confidence = 0.6f;
+  auto unsure = WidthPipeline(1000, &rec, agree);
+  ASSERT_TRUE(unsure->RecognizeRegions(kFrame, {RectQuad(100, 100, 100, 20)}, digits).ok());
+  EXPECT_EQ(rec->calls, 10);
+  for (int bad_count : {-1, 1, 17}) {
+    PipelineOptions bad;
+    bad.reread_agreeing_reads = bad_count;
+    const absl::Status s = bad.Validate();
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << bad_count;
+    EXPECT_NE(s.message().find("reread_agreeing_reads"), std::string::npos) << s;
+  }
+  PipelineOptions bad;
+  bad.reread_agreeing_min_confidence = 1.5f;
+  EXPECT_NE(bad.Validate().message().find("reread_agreeing_min_confidence"), std::string::npos);
+}
+
+TEST(OcrPipelineTest, UncertainLinesBesideAConfidentOneAreNotReadAgain) {
+  // Crop widths: a 100 x 20 quad -> 106 px ("572", 0.5, uncertain), a
+  // 120 x 20 quad -> 126 px ("512", 0.97, confident at once).
+  const std::vector<Quad> both = {RectQuad(100, 100, 100, 20), RectQuad(100, 200, 120, 20)};
+  ReadOptions digits;
+  digits.digits_only = true;
+  const WidthSensitiveRecognizer* rec = nullptr;
+  PipelineOptions each;
+  each.reread_only_without_confident_line = false;
+  auto per_line = WidthPipeline(110, &rec, each);
+  auto r = per_line->RecognizeRegions(kFrame, both, digits);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(rec->calls, 5);  // the uncertain line: 4 reads (the margin 0.35 crop wins)
+  EXPECT_EQ(r->lines[0].text, "512");
+  PipelineOptions gate;
+  gate.reread_only_without_confident_line = true;
+  auto gated = WidthPipeline(110, &rec, gate);
+  r = gated->RecognizeRegions(kFrame, both, digits);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(rec->calls, 2);  // one read each
+  ASSERT_EQ(r->lines.size(), 2u);
+  EXPECT_EQ(r->lines[0].text, "572");
+  EXPECT_EQ(r->lines[1].text, "512");
+  // Without a confident line, the uncertain one is still read again; the
+  // same through ReadSigns.
+  r = gated->RecognizeRegions(kFrame, {both[0]}, digits);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(rec->calls, 2 + 4);
+  EXPECT_EQ(r->lines[0].text, "512");
+  // A degenerate quad still names its index.
+  const Quad point = {cv::Point2f(5, 5), cv::Point2f(5, 5), cv::Point2f(5, 5), cv::Point2f(5, 5)};
+  auto bad = gated->RecognizeRegions(kFrame, {both[1], point}, digits);
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.status().message().find("regions[1]"), std::string::npos) << bad.status();
+}
+
 TEST(StretchContrastTest, StretchesADarkFlatCropToTheFullRange) {
   cv::Mat crop(20, 100, CV_8UC3, cv::Scalar::all(60));
   cv::rectangle(crop, cv::Rect(40, 5, 20, 10), cv::Scalar::all(30), cv::FILLED);

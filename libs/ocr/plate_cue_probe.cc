@@ -186,9 +186,9 @@ int ProbeImages(const std::vector<std::string>& paths) {
 }
 
 // Every frame of a seed: the service detector against the one before the
-// fallback beside boxes (and the light-plate spur opening and chroma
-// checks); prints each frame whose boxes differ and whether the added boxes
-// lie on a true text line (IoU >= 0.3 with any line of any plate in view).
+// light-plate protrusion trim (trim_fraction 0); prints each frame whose
+// boxes differ (number or place) and whether the added boxes lie on a true
+// text line (IoU >= 0.3 with any line of any plate in view).
 int CompareAll(uint64_t seed, int limit) {
   cv::setNumThreads(1);
   eval::DoorFrameOptions fo;
@@ -199,22 +199,24 @@ int CompareAll(uint64_t seed, int limit) {
   DbDetectorOptions o;
   o.input_width_px = 480;
   o.input_height_px = 352;
-  o.second_look.ink_fallback_beside_boxes = false;
-  o.second_look.ink_fallback_min_rectangularity = 0.0f;
-  o.second_look.ink_fallback_max_chroma = 255.0;
-  o.second_look.light_plate.spur_px = 1;
-  o.second_look.light_plate.max_chroma = 255.0;
+  o.second_look.light_plate.trim_fraction = 0.0f;
   auto before = DbDetector::Create(JoinModelPath(ResolveModelDir(), kPpocrDetModelFile), o);
   if (!gen.ok() || !now.ok() || !before.ok()) return 1;
-  int added_true = 0, added_false = 0, removed = 0;
+  int added_true = 0, added_false = 0, removed = 0, changed = 0;
   for (int i = 0; i < std::min<int>(limit, (*gen)->size()); ++i) {
     absl::StatusOr<eval::DoorFrame> f = (*gen)->Render(i);
     if (!f.ok()) return 1;
     auto a = (*before)->Detect(f->bgr);
     auto b = (*now)->Detect(f->bgr);
     if (!a.ok() || !b.ok()) return 1;
-    if (a->size() == b->size()) continue;
-    std::printf("frame %d %s: %zu -> %zu boxes\n", i, f->spec.world.c_str(), a->size(),
+    bool same = a->size() == b->size();
+    for (size_t k = 0; same && k < a->size(); ++k) {
+      same = IoU((*a)[k].quad_px, (*b)[k].quad_px) > 0.99;
+    }
+    if (same) continue;
+    ++changed;
+    std::printf("frame %d %s target \"%s\": %zu -> %zu boxes\n", i, f->spec.world.c_str(),
+                f->Target().lines.empty() ? "" : f->Target().lines[0].c_str(), a->size(),
                 b->size());
     for (const TextRegion& r : *b) {
       bool old = false;
@@ -231,8 +233,9 @@ int CompareAll(uint64_t seed, int limit) {
     }
     if (b->size() < a->size()) ++removed;
   }
-  std::printf("seed %d: new boxes on a true line %d, elsewhere %d; frames with fewer boxes %d\n",
-              static_cast<int>(seed), added_true, added_false, removed);
+  std::printf("seed %d: frames with other boxes %d; new boxes on a true line %d, elsewhere %d; "
+              "frames with fewer boxes %d\n",
+              static_cast<int>(seed), changed, added_true, added_false, removed);
   return 0;
 }
 
