@@ -6,10 +6,10 @@ signmap_cc_library(
   NAME vslam
   HDRS camera.h frame.h map.h matching.h triangulation.h initializer.h pose_optimizer.h
        keyframe_policy.h local_ba.h local_mapping.h tracker.h motion_model.h keyframe_bow.h relocalizer.h map_io.h
-       loop_closing.h
+       loop_closing.h scale_window.h
   SRCS camera.cc frame.cc map.cc matching.cc triangulation.cc initializer.cc pose_optimizer.cc
        keyframe_policy.cc local_ba.cc local_mapping.cc tracker.cc motion_model.cc keyframe_bow.cc relocalizer.cc
-       map_io.cc tracker_bow.cc
+       map_io.cc tracker_bow.cc scale_window.cc
        loop_closing.cc loop_correction.cc
   DEPS signmap::vision signmap::common signmap::bow absl::status absl::statusor absl::strings
        absl::str_format Eigen3::Eigen opencv_core opencv_calib3d
@@ -17,6 +17,8 @@ signmap_cc_library(
 # Local BA, global BA and the loop's pose graph run on libs/optim (Ceres,
 # required; libs/optim is configured before libs/vslam).
 target_link_libraries(signmap_vslam PUBLIC signmap::optim)
+# The deferred scale window's worker thread (scale_window.h).
+target_link_libraries(signmap_vslam PUBLIC Threads::Threads)
 # SimVocabularyPath() (keyframe_bow.cc, vocabulary_lookup.h) falls back to the
 # source tree it was compiled from when SIGNMAP_SOURCE_DIR is unset.
 set_property(SOURCE keyframe_bow.cc APPEND PROPERTY COMPILE_DEFINITIONS

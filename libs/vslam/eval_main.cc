@@ -12,6 +12,7 @@
 //                      [--half_resolution 0|1] [--speed_m_s 0.5]
 //                      [--num_features 1000] [--scale_window_period 20]
 //                      [--scale_window_keyframes 50] [--scale_window_iterations 5]
+//                      [--scale_window_deferred 0|1] [--scale_window_merge_keyframes 5]
 //                      [--odometry_pose_prior 0|1] [--odometry_pose_prior_max_chi2 100]
 //   signmap-eval-vslam --tum FOLDER [--start_frame 0] [--max_frames 0]
 //                      [--rotation_aware 0|1] [--mu_deg 10] [--orb iorb|gorb]
@@ -46,6 +47,13 @@ bool WriteTum(const std::string& path, const signmap::trajectory_eval::Trajector
                  p.z(), q.x(), q.y(), q.z(), q.w());
   }
   return std::fclose(f) == 0;
+}
+
+// Length of the polyline through the positions of `t` [m].
+double PathLength(const signmap::trajectory_eval::Trajectory& t) {
+  double length = 0;
+  for (size_t i = 1; i < t.size(); ++i) length += (t.position(i) - t.position(i - 1)).norm();
+  return length;
 }
 
 bool WriteLines(const std::string& path, const std::vector<std::string>& lines) {
@@ -133,6 +141,11 @@ int main(int argc, char** argv) {
       ok = absl::SimpleAtoi(value, &o.vo.mapping.scale_window_keyframes);
     } else if (flag == "--scale_window_iterations") {
       ok = absl::SimpleAtoi(value, &o.vo.mapping.scale_window_iterations);
+    } else if (flag == "--scale_window_deferred") {
+      // Deferred scale window (scale_window.h): worker thread, merged later.
+      o.vo.mapping.scale_window_deferred = value == "1" || value == "true";
+    } else if (flag == "--scale_window_merge_keyframes") {
+      ok = absl::SimpleAtoi(value, &o.vo.mapping.scale_window_merge_keyframes);
     } else if (flag == "--odometry_pose_prior") {
       // Per-frame odometry pose prior of the tracker (tracker.h), off by default.
       o.vo.odometry_pose_prior = value == "1" || value == "true";
@@ -190,6 +203,13 @@ int main(int argc, char** argv) {
   }
   std::printf("%s\n", signmap::vslam::FormatSlamEval(title, *r).c_str());
   std::printf("first OK frame: %d\n", r->first_ok_frame);
+  // Scale check: the final map's keyframe path against the truth's at the
+  // same frames (a visual scale drift shows as a ratio away from 1).
+  const double kf_est_m = PathLength(r->keyframe_estimate);
+  const double kf_truth_m = PathLength(r->keyframe_truth);
+  std::printf("keyframe path %.3f m, truth %.3f m (ratio %.4f); frame path %.3f m, truth %.3f m\n",
+              kf_est_m, kf_truth_m, kf_truth_m > 0 ? kf_est_m / kf_truth_m : 0.0,
+              PathLength(r->estimate), PathLength(r->truth));
   if (!dump.empty()) {
     const bool ok = WriteTum(dump + "_est.txt", r->estimate) &&
                     WriteTum(dump + "_truth.txt", r->truth) &&

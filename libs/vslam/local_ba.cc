@@ -57,23 +57,23 @@ OdometryIncrement OdometryCameraIncrement(const Pose2D& a, const Pose2D& b,
 
 namespace {
 
-// Bundle adjustment of the `local` keyframes' poses and the points they see,
-// the `fixed` keyframes held; the map is updated (poses, points, outlier
-// observations removed).
-absl::StatusOr<LocalBaStats> AdjustKeyframes(const PinholeCamera& camera,
-                                             const std::vector<int64_t>& local,
-                                             const std::vector<int64_t>& fixed,
-                                             const LocalBaOptions& o, int max_iterations,
-                                             Map* map) {
+// The problem of the `local` keyframes' poses and the points they see, the
+// `fixed` keyframes held (copied out of the map).
+KeyframeBaProblem BuildKeyframeProblem(const PinholeCamera& camera,
+                                       const std::vector<int64_t>& local,
+                                       const std::vector<int64_t>& fixed,
+                                       const LocalBaOptions& o, const Map& map_ref) {
+  const Map* map = &map_ref;
+  KeyframeBaProblem kp;
+  optim::BaProblem& problem = kp.problem;
   const std::set<int64_t> local_set(local.begin(), local.end());
   std::set<int64_t> point_set;
   for (int64_t kf : local)
     for (int64_t pid : map->keyframe(kf)->map_points)
       if (pid >= 0 && map->point(pid) != nullptr) point_set.insert(pid);
-  optim::BaProblem problem;
   problem.camera = {camera.fx(), camera.fy(), camera.cx(), camera.cy()};
   std::map<int64_t, int> pose_index;
-  std::vector<int64_t> pose_kf;
+  std::vector<int64_t>& pose_kf = kp.pose_keyframe;
   auto add_pose = [&](int64_t kf, bool fixed) {
     pose_index[kf] = static_cast<int>(problem.poses.size());
     pose_kf.push_back(kf);
@@ -130,10 +130,9 @@ absl::StatusOr<LocalBaStats> AdjustKeyframes(const PinholeCamera& camera,
       problem.relative_poses.push_back(rp);
     }
   }
-  std::vector<int64_t> point_ids(point_set.begin(), point_set.end());
-  std::vector<std::pair<int64_t, int64_t>> obs_link;  // (point, keyframe)
-  for (size_t i = 0; i < point_ids.size(); ++i) {
-    const MapPoint* p = map->point(point_ids[i]);
+  kp.point_id.assign(point_set.begin(), point_set.end());
+  for (size_t i = 0; i < kp.point_id.size(); ++i) {
+    const MapPoint* p = map->point(kp.point_id[i]);
     problem.points.push_back({p->p_w, false});
     for (const auto& [kf, idx] : p->observations) {
       auto it = pose_index.find(kf);
@@ -141,37 +140,69 @@ absl::StatusOr<LocalBaStats> AdjustKeyframes(const PinholeCamera& camera,
       const KeyFrame* k = map->keyframe(kf);
       problem.observations.push_back({it->second, static_cast<int>(i), k->uv[idx],
                                       k->pyramid.Scale(k->keypoints[idx].octave)});
-      obs_link.emplace_back(point_ids[i], kf);
+      kp.observation_link.emplace_back(kp.point_id[i], kf);
     }
   }
-  LocalBaStats stats;
-  stats.poses = static_cast<int>(problem.poses.size());
-  for (const auto& p : problem.poses) stats.fixed_poses += p.fixed ? 1 : 0;
-  stats.points = static_cast<int>(problem.points.size());
-  stats.observations = static_cast<int>(problem.observations.size());
-  if (problem.observations.empty()) return stats;
+  kp.stats.poses = static_cast<int>(problem.poses.size());
+  for (const auto& pose : problem.poses) kp.stats.fixed_poses += pose.fixed ? 1 : 0;
+  kp.stats.points = static_cast<int>(problem.points.size());
+  kp.stats.observations = static_cast<int>(problem.observations.size());
+  return kp;
+}
+
+}  // namespace
+
+absl::Status SolveKeyframeProblem(int max_iterations, KeyframeBaProblem* kp) {
+  kp->inlier.clear();
+  if (kp->problem.observations.empty()) return absl::OkStatus();
   optim::BaOptions bo;
   bo.max_iterations = max_iterations;
   const auto t0 = std::chrono::steady_clock::now();
-  absl::StatusOr<optim::BaSummary> summary = optim::BundleAdjust(problem, bo);
-  stats.time_ms =
+  absl::StatusOr<optim::BaSummary> summary = optim::BundleAdjust(kp->problem, bo);
+  kp->stats.time_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!summary.ok()) return summary.status();
-  stats.iterations = summary->iterations;
-  stats.initial_rmse_px = summary->initial_rmse_px;
-  stats.final_rmse_px = summary->final_rmse_px;
-  for (size_t i = 0; i < pose_kf.size(); ++i)
-    if (!problem.poses[i].fixed) map->keyframe(pose_kf[i])->T_cw = problem.poses[i].T_cw;
-  for (size_t i = 0; i < point_ids.size(); ++i) map->point(point_ids[i])->p_w = problem.points[i].p_w;
-  for (size_t i = 0; i < obs_link.size(); ++i) {
-    if (i < summary->inlier.size() && !summary->inlier[i]) {
-      map->EraseObservation(obs_link[i].first, obs_link[i].second);
-      ++stats.removed_observations;
-    }
+  kp->stats.iterations = summary->iterations;
+  kp->stats.initial_rmse_px = summary->initial_rmse_px;
+  kp->stats.final_rmse_px = summary->final_rmse_px;
+  kp->inlier = std::move(summary->inlier);
+  kp->solved = true;
+  return absl::OkStatus();
+}
+
+void RemoveOutlierObservations(KeyframeBaProblem* kp, Map* map) {
+  for (size_t i = 0; i < kp->observation_link.size(); ++i) {
+    if (i >= kp->inlier.size() || kp->inlier[i]) continue;
+    const auto& [pid, kf] = kp->observation_link[i];
+    const MapPoint* p = map->point(pid);
+    if (p == nullptr || !p->observations.count(kf)) continue;  // gone since
+    map->EraseObservation(pid, kf);
+    ++kp->stats.removed_observations;
   }
-  for (int64_t pid : point_ids)
+  for (int64_t pid : kp->point_id)
     if (map->point(pid) != nullptr) map->UpdatePoint(pid);
-  return stats;
+}
+
+namespace {
+
+// Bundle adjustment of the `local` keyframes' poses and the points they see,
+// the `fixed` keyframes held; the map is updated (poses, points, outlier
+// observations removed).
+absl::StatusOr<LocalBaStats> AdjustKeyframes(const PinholeCamera& camera,
+                                             const std::vector<int64_t>& local,
+                                             const std::vector<int64_t>& fixed,
+                                             const LocalBaOptions& o, int max_iterations,
+                                             Map* map) {
+  KeyframeBaProblem kp = BuildKeyframeProblem(camera, local, fixed, o, *map);
+  if (absl::Status s = SolveKeyframeProblem(max_iterations, &kp); !s.ok()) return s;
+  if (!kp.solved) return kp.stats;
+  const optim::BaProblem& problem = kp.problem;
+  for (size_t i = 0; i < kp.pose_keyframe.size(); ++i)
+    if (!problem.poses[i].fixed) map->keyframe(kp.pose_keyframe[i])->T_cw = problem.poses[i].T_cw;
+  for (size_t i = 0; i < kp.point_id.size(); ++i)
+    map->point(kp.point_id[i])->p_w = problem.points[i].p_w;
+  RemoveOutlierObservations(&kp, map);
+  return kp.stats;
 }
 
 // Keyframes outside `local` that observe its keyframes' points, most shared
@@ -209,6 +240,23 @@ absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int6
                          o.max_iterations, map);
 }
 
+absl::StatusOr<KeyframeBaProblem> BuildWindowProblem(const PinholeCamera& camera,
+                                                     int64_t keyframe_id, int num_keyframes,
+                                                     const LocalBaOptions& o, const Map& map) {
+  if (map.keyframe(keyframe_id) == nullptr)
+    return absl::NotFoundError("window BA: no such keyframe");
+  if (num_keyframes < 2) return absl::InvalidArgumentError("window BA: num_keyframes must be >= 2");
+  // Free: the keyframe and the num_keyframes − 1 keyframes before it (by id).
+  std::vector<int64_t> local;
+  const auto& kfs = map.keyframes();
+  for (auto it = kfs.find(keyframe_id);; --it) {
+    local.push_back(it->first);
+    if (static_cast<int>(local.size()) >= num_keyframes || it == kfs.begin()) break;
+  }
+  return BuildKeyframeProblem(camera, local, FixedKeyframes(local, o.max_fixed_keyframes, map), o,
+                              map);
+}
+
 absl::StatusOr<LocalBaStats> WindowBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
                                                 int num_keyframes, const LocalBaOptions& o,
                                                 int max_iterations, Map* map) {
@@ -216,15 +264,17 @@ absl::StatusOr<LocalBaStats> WindowBundleAdjust(const PinholeCamera& camera, int
     return absl::NotFoundError("window BA: no such keyframe");
   if (num_keyframes < 2) return absl::InvalidArgumentError("window BA: num_keyframes must be >= 2");
   if (max_iterations < 1) return absl::InvalidArgumentError("window BA: max_iterations must be >= 1");
-  // Free: the keyframe and the num_keyframes − 1 keyframes before it (by id).
-  std::vector<int64_t> local;
-  const auto& kfs = map->keyframes();
-  for (auto it = kfs.find(keyframe_id);; --it) {
-    local.push_back(it->first);
-    if (static_cast<int>(local.size()) >= num_keyframes || it == kfs.begin()) break;
-  }
-  return AdjustKeyframes(camera, local, FixedKeyframes(local, o.max_fixed_keyframes, *map), o,
-                         max_iterations, map);
+  absl::StatusOr<KeyframeBaProblem> kp = BuildWindowProblem(camera, keyframe_id, num_keyframes, o, *map);
+  if (!kp.ok()) return kp.status();
+  if (absl::Status s = SolveKeyframeProblem(max_iterations, &*kp); !s.ok()) return s;
+  if (!kp->solved) return kp->stats;
+  for (size_t i = 0; i < kp->pose_keyframe.size(); ++i)
+    if (!kp->problem.poses[i].fixed)
+      map->keyframe(kp->pose_keyframe[i])->T_cw = kp->problem.poses[i].T_cw;
+  for (size_t i = 0; i < kp->point_id.size(); ++i)
+    map->point(kp->point_id[i])->p_w = kp->problem.points[i].p_w;
+  RemoveOutlierObservations(&*kp, map);
+  return kp->stats;
 }
 
 absl::StatusOr<LocalBaStats> GlobalBundleAdjust(const PinholeCamera& camera,

@@ -16,8 +16,11 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "absl/status/statusor.h"
+#include "libs/optim/bundle_adjustment.h"
 #include "libs/vslam/camera.h"
 #include "libs/vslam/map.h"
 
@@ -113,6 +116,32 @@ absl::StatusOr<LocalBaStats> LocalBundleAdjust(const PinholeCamera& camera, int6
 absl::StatusOr<LocalBaStats> WindowBundleAdjust(const PinholeCamera& camera, int64_t keyframe_id,
                                                 int num_keyframes, const LocalBaOptions& options,
                                                 int max_iterations, Map* map);
+
+// A keyframe BA problem copied out of the map, with the map ids of its
+// poses, points and observations: it can be solved without the map (the
+// deferred scale window solves it on a worker thread, scale_window.h).
+struct KeyframeBaProblem {
+  optim::BaProblem problem;
+  std::vector<int64_t> pose_keyframe;  // per problem pose: keyframe id
+  std::vector<int64_t> point_id;       // per problem point: map point id
+  std::vector<std::pair<int64_t, int64_t>> observation_link;  // per observation: (point, keyframe)
+  LocalBaStats stats;                  // sizes; the solve's figures once solved
+  bool solved = false;
+  std::vector<bool> inlier;            // per observation, after the solve
+};
+
+// The problem of WindowBundleAdjust (same keyframes, fixed keyframes, odometry
+// priors and edges) without solving it. NOT_FOUND / INVALID_ARGUMENT as below.
+absl::StatusOr<KeyframeBaProblem> BuildWindowProblem(const PinholeCamera& camera,
+                                                     int64_t keyframe_id, int num_keyframes,
+                                                     const LocalBaOptions& options, const Map& map);
+// Solves `problem` in place (max_iterations LM iterations per round, one
+// Ceres thread: deterministic); fills stats and inlier. No observations:
+// nothing is done (solved stays false).
+absl::Status SolveKeyframeProblem(int max_iterations, KeyframeBaProblem* problem);
+// Removes from `map` the observations the solve found outliers (those still
+// in the map), counting them in problem->stats, and updates the points.
+void RemoveOutlierObservations(KeyframeBaProblem* problem, Map* map);
 
 // Full BA: every keyframe but the oldest (which holds the gauge) and every
 // point they see, with the same odometry priors and edges as local BA (the

@@ -26,6 +26,16 @@ LocalMappingStats LocalMapper::ProcessKeyFrame(const PinholeCamera& camera, int6
   LocalMappingStats stats;
   KeyFrame* kf = map->keyframe(kf_id);
   if (kf == nullptr) return stats;
+  // 0. Deferred scale window due at this keyframe: merged before anything
+  // else (this keyframe follows its reference's correction, scale_window.h).
+  if (deferred_window.pending()) {
+    const ScaleWindowMerge m = deferred_window.OnKeyFrame(map);
+    stats.scale_window_wait_ms = m.wait_ms;
+    if (m.merged) {
+      stats.scale_window_ran = true;
+      stats.scale_window = m.ba;
+    }
+  }
   // 1. Register the tracked points' observations.
   const std::vector<int64_t> tracked = kf->map_points;
   std::fill(kf->map_points.begin(), kf->map_points.end(), -1);
@@ -94,6 +104,14 @@ LocalMappingStats LocalMapper::ProcessKeyFrame(const PinholeCamera& camera, int6
       kf != nullptr && kf->has_odometry_prior &&
       ++keyframes_since_scale_window >= options.scale_window_period) {
     keyframes_since_scale_window = 0;
+    if (options.scale_window_deferred) {
+      stats.scale_window_started =
+          deferred_window
+              .Start(camera, kf_id, options.scale_window_keyframes, options.ba,
+                     options.scale_window_iterations, options.scale_window_merge_keyframes, *map)
+              .ok();
+      return stats;
+    }
     absl::StatusOr<LocalBaStats> w =
         WindowBundleAdjust(camera, kf_id, options.scale_window_keyframes, options.ba,
                            options.scale_window_iterations, map);
@@ -108,7 +126,10 @@ LocalMappingStats LocalMapper::ProcessKeyFrame(const PinholeCamera& camera, int6
 LoopClosureEvent LocalMapper::CloseLoop(const PinholeCamera& camera, int64_t keyframe_id,
                                         const bow::KeyframeDatabase* database, Map* map) {
   loop_closer.options = options.loop_closing;
-  return loop_closer.ProcessKeyFrame(camera, keyframe_id, database, &options.ba, map);
+  LoopClosureEvent event = loop_closer.ProcessKeyFrame(camera, keyframe_id, database, &options.ba, map);
+  // The correction moved the map under a pending window snapshot.
+  if (event.closed) deferred_window.MarkStale();
+  return event;
 }
 
 }  // namespace signmap::vslam

@@ -19,6 +19,14 @@
 //     against odometry 0.092 m / 0.104 m); with it 0.088 m / 0.040 m. 100
 //     keyframes every 20 lost the scale once on office (ATE 1.96 m) in the
 //     low-texture stretch at 34 s; it costs ~0.5-1.6 s per run at 640×480.
+//     Seeds 2 / 3 (2026-12-14): office 40 m ATE 0.035 / 0.033 m with it,
+//     0.118 / 0.055 m without (odometry 0.153 / 0.059 m); loop one lap
+//     0.055 / 0.078 m with, 0.125 / 0.149 m without (odometry 0.538 /
+//     0.321 m); keyframe path within 0.2 % of the truth's with it, 0.75-1.3 %
+//     short without; no lost frames.
+//     scale_window_deferred: the window is solved on a worker thread and
+//     merged scale_window_merge_keyframes keyframes later (scale_window.h),
+//     so tracking does not wait for it; deterministic.
 // After that, the tracker calls CloseLoop (loop_closing.h) with its keyframe
 // database: loop detection, SE(3) verification and pose-graph correction
 // when options.loop_closing.enabled.
@@ -31,6 +39,7 @@
 #include "libs/vslam/local_ba.h"
 #include "libs/vslam/loop_closing.h"
 #include "libs/vslam/map.h"
+#include "libs/vslam/scale_window.h"
 #include "libs/vslam/triangulation.h"
 
 namespace signmap::vslam {
@@ -54,6 +63,22 @@ struct LocalMappingOptions {
   int scale_window_period = 10;
   int scale_window_keyframes = 50;
   int scale_window_iterations = 5;
+  // Deferred scale window (scale_window.h): the window is copied out of the
+  // map and solved on a worker thread; its result is merged at the start of
+  // the scale_window_merge_keyframes-th keyframe insertion after (1 ..
+  // scale_window_period), the tracker's thread waiting only if the solve is
+  // not done. false: solved in the tracker's thread (blocking). Off by
+  // default (measured 2026-12-14, signmap-eval-vslam, 640x480, merge 5
+  // keyframes later): SE(3) ATE office 40 m seeds 1/2/3 deferred 0.045 /
+  // 0.036 / 0.038 m, synchronous 0.040 / 0.035 / 0.033 m (merge 2: seed 1
+  // 0.047 m); loop (one lap) deferred 0.128 / 0.084 / 0.046 m, synchronous
+  // seeds 2/3 0.055 / 0.078 m, odometry 0.092 / 0.538 / 0.321 m; seed 1
+  // ended above odometry (cause not isolated; a guess: the frames tracked
+  // between snapshot and merge see the uncorrected map). vslam_bench (hotel5, 200 frames): max keyframe-
+  // frame CPU of the tracking thread 173 ms against 444 ms synchronous, the
+  // tracker waited 0.15 ms in all for the worker.
+  bool scale_window_deferred = false;
+  int scale_window_merge_keyframes = 5;
   LoopClosingOptions loop_closing;  // off by default
 };
 
@@ -62,8 +87,13 @@ struct LocalMappingStats {
   int culled_points = 0;
   bool ba_ran = false;
   LocalBaStats ba;
+  // Synchronous: the window was solved at this keyframe. Deferred: a result
+  // was merged at this keyframe (scale_window: its solve, time_ms on the
+  // worker), and scale_window_started says a new solve started here.
   bool scale_window_ran = false;
   LocalBaStats scale_window;
+  bool scale_window_started = false;
+  double scale_window_wait_ms = 0;  // deferred: the tracker's wait for the worker (wall)
   LoopClosureEvent loop;  // filled by CloseLoop
 };
 
@@ -84,9 +114,11 @@ struct LocalMapper {
   void Reset() {
     recent_points.clear();
     keyframes_since_scale_window = 0;
+    deferred_window.Discard();
     loop_closer.Reset();
   }
   LoopCloser loop_closer;
+  DeferredScaleWindow deferred_window;  // scale_window_deferred
 };
 
 }  // namespace signmap::vslam

@@ -7,10 +7,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 
 #include "libs/vslam/evaluation.h"
 #include "libs/vslam/local_ba.h"
+#include "libs/vslam/scale_window.h"
 
 namespace signmap::vslam {
 namespace {
@@ -45,7 +47,24 @@ TEST(ScaleWindowTest, BadOptionsAreInvalidArgument) {
   EXPECT_TRUE(o.Validate().ok());
   o.mapping.scale_window_period = -1;
   EXPECT_EQ(o.Validate().code(), absl::StatusCode::kInvalidArgument);
+  // Deferred: the merge must come within the period.
+  o = VisualOdometryOptions();
+  o.mapping.scale_window_deferred = true;
+  o.mapping.scale_window_merge_keyframes = 0;
+  s = o.Validate();
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(s.message()).find("scale_window_merge_keyframes"), std::string::npos);
+  o.mapping.scale_window_merge_keyframes = o.mapping.scale_window_period + 1;
+  s = o.Validate();
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(s.message()).find("scale_window_merge_keyframes"), std::string::npos);
+  o.mapping.scale_window_merge_keyframes = o.mapping.scale_window_period;
+  EXPECT_TRUE(o.Validate().ok());
   Map map;
+  DeferredScaleWindow window;
+  EXPECT_EQ(window.Start(*PinholeCamera::Create(CameraIntrinsics{}), 0, 50, {}, 5, 5, map).code(),
+            absl::StatusCode::kNotFound);
+  EXPECT_FALSE(window.pending());
   EXPECT_EQ(WindowBundleAdjust(*PinholeCamera::Create(CameraIntrinsics{}), 0, 50, {}, 5, &map)
                 .status()
                 .code(),
@@ -72,6 +91,65 @@ TEST(ScaleWindowTest, OfficeKeepsTheOdometryScale) {
   EXPECT_LT(std::abs(est_m / truth_m - 1.0), 0.002);
   EXPECT_EQ(r->ate_alignment, "SE(3)");
   EXPECT_LE(r->ate_rmse_m, r->odometry_ate_rmse_m);
+}
+
+// Frames whose scale window ran (synchronous) or was merged (deferred): the
+// sw_poses field of SlamEvalResult::frame_log is not 0.
+int WindowFrames(const SlamEvalResult& r) {
+  int n = 0;
+  for (const std::string& line : r.frame_log) {
+    std::istringstream in(line);
+    std::string field;
+    for (int i = 0; i < 13 && in >> field; ++i) {
+    }
+    n += field != "0" ? 1 : 0;
+  }
+  return n;
+}
+
+// The deferred window (scale_window.h: solved on a worker thread, merged 5
+// keyframes later) on the same drive keeps the scale as well as the
+// synchronous one.
+TEST(ScaleWindowTest, DeferredOfficeKeepsTheOdometryScale) {
+  SimEvalOptions o = OfficeLowResolution(25.0);
+  o.vo.mapping.scale_window_deferred = true;
+  absl::StatusOr<SlamEvalResult> r = EvaluateOnSimulator(o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  const double est_m = PathLength(r->keyframe_estimate);
+  const double truth_m = PathLength(r->keyframe_truth);
+  std::printf("%s\nkeyframe path %.3f m, truth %.3f m (ratio %.4f), %d windows merged\n",
+              FormatSlamEval("office 320x240, 600 features, 25 m, deferred", *r).c_str(), est_m,
+              truth_m, est_m / truth_m, WindowFrames(*r));
+  EXPECT_GE(WindowFrames(*r), 5);
+  EXPECT_EQ(r->lost_frames, 0);
+  EXPECT_EQ(r->resets, 0);
+  ASSERT_GT(truth_m, 20.0);
+  EXPECT_LT(std::abs(est_m / truth_m - 1.0), 0.002);
+  EXPECT_EQ(r->ate_alignment, "SE(3)");
+  EXPECT_LE(r->ate_rmse_m, r->odometry_ate_rmse_m);
+}
+
+// The merge point is counted in keyframes, not in time: two runs of the same
+// drive give bit-identical frame and keyframe poses however the worker was
+// scheduled.
+TEST(ScaleWindowTest, DeferredIsDeterministic) {
+  SimEvalOptions o = OfficeLowResolution(10.0);
+  o.vo.mapping.scale_window_deferred = true;
+  o.vo.mapping.scale_window_period = 5;
+  o.vo.mapping.scale_window_merge_keyframes = 3;
+  absl::StatusOr<SlamEvalResult> a = EvaluateOnSimulator(o);
+  absl::StatusOr<SlamEvalResult> b = EvaluateOnSimulator(o);
+  ASSERT_TRUE(a.ok()) << a.status();
+  ASSERT_TRUE(b.ok()) << b.status();
+  EXPECT_GE(WindowFrames(*a), 3);
+  ASSERT_EQ(a->estimate.size(), b->estimate.size());
+  for (size_t i = 0; i < a->estimate.size(); ++i)
+    ASSERT_TRUE(a->estimate.poses[i].matrix() == b->estimate.poses[i].matrix()) << "frame " << i;
+  ASSERT_EQ(a->keyframe_estimate.size(), b->keyframe_estimate.size());
+  for (size_t i = 0; i < a->keyframe_estimate.size(); ++i)
+    ASSERT_TRUE(a->keyframe_estimate.poses[i].matrix() == b->keyframe_estimate.poses[i].matrix())
+        << "keyframe " << i;
+  EXPECT_EQ(a->map_points, b->map_points);
 }
 
 }  // namespace

@@ -62,6 +62,12 @@ absl::Status VisualOdometryOptions::Validate() const {
       (mapping.scale_window_keyframes < 2 || mapping.scale_window_iterations < 1))
     return absl::InvalidArgumentError(
         "vo: mapping.scale_window_keyframes must be >= 2 and mapping.scale_window_iterations >= 1");
+  if (mapping.scale_window_period > 0 && mapping.scale_window_deferred &&
+      (mapping.scale_window_merge_keyframes < 1 ||
+       mapping.scale_window_merge_keyframes > mapping.scale_window_period))
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "vo: mapping.scale_window_merge_keyframes %d must be in [1, scale_window_period %d]",
+        mapping.scale_window_merge_keyframes, mapping.scale_window_period));
   if (!(odometry_pose_prior_max_chi2 > 0))
     return absl::InvalidArgumentError("vo: odometry_pose_prior_max_chi2 must be > 0");
   if (min_features < 1) return absl::InvalidArgumentError("vo: min_features must be >= 1");

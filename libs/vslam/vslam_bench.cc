@@ -7,7 +7,14 @@
 // Counters (ms): median / max over all tracked frames, over frames WITHOUT a
 // keyframe insertion (the issue's "no frame over 100 ms outside keyframe
 // insertion"), and over keyframe frames (tracking + local mapping + local
-// BA). Goal (issue 5): median <= 20 ms.
+// BA). Goal (issue 5): median <= 20 ms. The scale window (local_mapping.h)
+// runs synchronously (deferred:0) or on its worker thread (deferred:1,
+// scale_window.h): the CPU time of the tracking thread does not count the
+// worker, so wall time is reported too — max_wall_ms (the frames' wall-time
+// max, what the caller of Track waits), wait_ms_total / wait_ms_max (the
+// tracking thread's wall-time waits for the worker at the merges) and
+// max_wall_window_ms (the max over the frames where a window ran
+// synchronously or was merged).
 //
 // BM_Relocalize: CPU time of one relocalization attempt (relocalizer.h: BoW
 // vector + database query + matching + PnP RANSAC + refinement; ORB
@@ -35,6 +42,12 @@
 
 namespace signmap::vslam {
 namespace {
+
+double WallMs() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 double ThreadCpuMs() {
   timespec ts;
@@ -84,26 +97,33 @@ void BM_TrackSequence(benchmark::State& state) {
   o.intrinsics = seq.intrinsics;
   o.T_base_camera = seq.T_base_camera;
   o.keyframes.rotation_aware = state.range(0) != 0;
+  o.mapping.scale_window_deferred = state.range(1) != 0;
   if (const char* e = std::getenv("VSLAM_BENCH_ODOMETRY_EDGES"))
     o.mapping.ba.odometry_edges = std::atoi(e) != 0;
   if (const char* e = std::getenv("VSLAM_BENCH_SCALE_WINDOW_PERIOD"))
     o.mapping.scale_window_period = std::max(0, std::atoi(e));
-  std::vector<double> all, no_kf, kf;
-  int lost = 0, keyframes = 0;
+  std::vector<double> all, no_kf, kf, wall, window_wall;
+  int lost = 0, keyframes = 0, windows = 0;
+  double wait_total = 0, wait_max = 0;
   for (auto _ : state) {
     all.clear();
     no_kf.clear();
     kf.clear();
-    lost = keyframes = 0;
+    wall.clear();
+    window_wall.clear();
+    lost = keyframes = windows = 0;
+    wait_total = wait_max = 0;
     auto vo = VisualOdometry::Create(o);
     if (!vo.ok()) {
       state.SkipWithError("VisualOdometry::Create failed");
       return;
     }
     for (const SimFrame& f : seq.frames) {
+      const double w0 = WallMs();
       const double t0 = ThreadCpuMs();
       auto r = (*vo)->Track(f.stamp_s, f.grey, f.odometry.pose_odom_base);
       const double ms = ThreadCpuMs() - t0;
+      const double wall_ms = WallMs() - w0;
       if (!r.ok()) {
         state.SkipWithError("Track failed");
         return;
@@ -111,7 +131,14 @@ void BM_TrackSequence(benchmark::State& state) {
       if (r->state == TrackingState::kLost) ++lost;
       if (r->state != TrackingState::kOk) continue;  // initialization frames excluded
       all.push_back(ms);
+      wall.push_back(wall_ms);
       (r->keyframe_inserted ? kf : no_kf).push_back(ms);
+      if (r->mapping.scale_window_ran) {
+        ++windows;
+        window_wall.push_back(wall_ms);
+      }
+      wait_total += r->mapping.scale_window_wait_ms;
+      wait_max = std::max(wait_max, r->mapping.scale_window_wait_ms);
       keyframes += r->keyframe_inserted ? 1 : 0;
     }
   }
@@ -122,10 +149,22 @@ void BM_TrackSequence(benchmark::State& state) {
   state.counters["max_noKF_ms"] = Max(no_kf);
   state.counters["median_KF_ms"] = Median(kf);
   state.counters["max_KF_ms"] = Max(kf);
+  state.counters["max_wall_ms"] = Max(wall);
+  state.counters["median_wall_ms"] = Median(wall);
+  state.counters["windows"] = windows;
+  state.counters["max_wall_window_ms"] = Max(window_wall);
+  state.counters["wait_ms_total"] = wait_total;
+  state.counters["wait_ms_max"] = wait_max;
   state.counters["keyframes"] = keyframes;
   state.counters["lost"] = lost;
 }
-BENCHMARK(BM_TrackSequence)->Arg(0)->Arg(1)->ArgName("rotation_aware")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackSequence)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->ArgNames({"rotation_aware", "deferred"})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Relocalize(benchmark::State& state) {
   cv::setNumThreads(1);
