@@ -3,10 +3,11 @@
 # signmap-slam-service executable (issue 5).
 signmap_cc_library(
   NAME slam_service_lib
-  SRCS slam_session.cc slam_session_camera.cc camera_stream.cc camera_image.cc slam_service.cc
-       map_client.cc conversions.cc visual_map_check.cc slam_service_guards.cc
-  HDRS slam_session.h camera_stream.h camera_image.h slam_service.h map_client.h conversions.h
-       visual_map_check.h
+  SRCS slam_session.cc slam_session_camera.cc camera_stream.cc camera_trajectory.cc
+       camera_image.cc slam_service.cc map_client.cc conversions.cc visual_map_check.cc
+       slam_service_guards.cc
+  HDRS slam_session.h camera_stream.h camera_trajectory.h camera_image.h slam_service.h
+       map_client.h conversions.h visual_map_check.h
   DEPS signmap::laser signmap::vslam signmap::bow signmap::proto_slam signmap::proto_map
        signmap::proto_ocr signmap::server_runtime gRPC::grpc++ opencv_imgcodecs opencv_imgproc
        absl::status absl::statusor absl::strings absl::str_format absl::synchronization
@@ -24,6 +25,14 @@ signmap_cc_test(
   NAME slam_session_test
   SRCS slam_session_test.cc
   DEPS signmap::slam_service_lib signmap::laser_test_util
+  LABELS unit
+)
+
+# The camera trajectory anchored on keyframes, on a hand-made visual map.
+signmap_cc_test(
+  NAME camera_trajectory_test
+  SRCS camera_trajectory_test.cc
+  DEPS signmap::slam_service_lib
   LABELS unit
 )
 

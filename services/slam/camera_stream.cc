@@ -80,6 +80,7 @@ absl::StatusOr<std::unique_ptr<CameraStream>> CameraStream::Create(
   options.localization_only = false;
   std::unique_ptr<CameraStream> s(new CameraStream());
   s->camera_ = camera;
+  s->trajectory_ = KeyframeAnchoredTrajectory(camera.T_base_camera);
   s->loop_closing_enabled_ = options.mapping.loop_closing.enabled;
   s->next_point_id_ = first_map_point_id;
   absl::StatusOr<vslam::PinholeCamera> pinhole = vslam::PinholeCamera::Create(camera.intrinsics);
@@ -125,6 +126,7 @@ absl::StatusOr<std::unique_ptr<CameraStream>> CameraStream::CreateLocalization(
   options.mapping.loop_closing.enabled = false;
   std::unique_ptr<CameraStream> s(new CameraStream());
   s->camera_ = camera;
+  s->trajectory_ = KeyframeAnchoredTrajectory(camera.T_base_camera);
   s->pinhole_ = *pinhole;
   s->localization_ = true;
   s->T_map_vmap_ = Eigen::Isometry3d::Identity();
@@ -227,10 +229,12 @@ absl::StatusOr<CameraOutcome> CameraStream::Track(
 
   // New keyframes: the map's ids only grow (Map never reuses one), so every
   // id without a session id is new — the two of an initialization included.
+  std::vector<int64_t> new_keyframes;  // vslam ids
   for (const auto& [id, kf] : vo_->map().keyframes()) {
     if (keyframe_ids_.count(id)) continue;
     const int64_t session_id = allocate_keyframe_id();
     keyframe_ids_[id] = session_id;
+    new_keyframes.push_back(id);
     VisualKeyframeCreated e;
     e.keyframe_id = session_id;
     e.initialization = r->initialized_now;
@@ -250,11 +254,46 @@ absl::StatusOr<CameraOutcome> CameraStream::Track(
 
   state_ = out.state;
   reason_ = out.reason;
-  CameraTrajectoryEntry entry{stamp_ns, out.T_map_camera, out.T_map_base,
-                              out.state == CameraState::kOk, !out.keyframes.empty()};
-  if (entry.keyframe) keyframe_entries_.push_back(static_cast<int64_t>(trajectory_.size()));
-  trajectory_.push_back(entry);
+  AppendToTrajectory(out, r->T_map_camera, r->reference_keyframe_id, new_keyframes);
   return out;
+}
+
+void CameraStream::AppendToTrajectory(const CameraOutcome& out,
+                                      const Eigen::Isometry3d& T_vmap_camera,
+                                      int64_t reference_keyframe,
+                                      const std::vector<int64_t>& new_keyframes) {
+  const vslam::Map& map = vo_->map();
+  // Keyframes that left the map since the last frame (a reset clears it).
+  const bool reset = vo_->num_resets() != resets_seen_;
+  resets_seen_ = vo_->num_resets();
+  trajectory_.Sync(map, reset);
+  // The frame's anchor (camera_trajectory.h): a keyframe it made is set
+  // below; an OK frame is relative to the tracker's reference keyframe; a
+  // LOST one was predicted from the previous frame, i.e. relative to the
+  // last anchor; before the initialization there is no map.
+  int64_t anchor = -1;
+  if (out.state == CameraState::kOk) {
+    anchor = reference_keyframe;
+  } else if (out.state == CameraState::kLost) {
+    anchor = trajectory_.last_anchor_keyframe();
+  }
+  const CameraTrajectoryEntry entry{out.stamp_ns, out.T_map_camera, out.T_map_base,
+                                    out.state == CameraState::kOk, !out.keyframes.empty()};
+  trajectory_.Append(entry, T_vmap_camera, anchor, map);
+  // Each new keyframe is the pose of the frame with its stamp: this one, or
+  // (the first keyframe of an initialization) an earlier one.
+  for (int64_t id : new_keyframes) {
+    const vslam::KeyFrame* kf = map.keyframe(id);
+    if (kf == nullptr) continue;
+    const int64_t stamp = t0_ns_ + static_cast<int64_t>(std::llround(kf->stamp_s * 1e9));
+    if (std::optional<int64_t> i = trajectory_.IndexOfStamp(stamp)) {
+      trajectory_.AnchorOnKeyframe(*i, id, map);
+    }
+  }
+}
+
+CameraTrajectoryEntry CameraStream::TrajectoryEntry(int64_t index) const {
+  return trajectory_.Entry(index, vo_->map(), T_map_vmap_.value_or(Eigen::Isometry3d::Identity()));
 }
 
 absl::StatusOr<PlaceQueryResult> CameraStream::RecognizePlace(const cv::Mat& grey, int max_results,

@@ -30,7 +30,13 @@
 // options.mapping.loop_closing.enabled): when a new keyframe closes a loop,
 // the tracker corrects its map (keyframe poses, points) in place; Track
 // reports it (CameraOutcome::loop_closure), and Export / RecognizePlace use
-// the corrected poses. The trajectory keeps the poses as reported.
+// the corrected poses.
+//
+// Trajectory (camera_trajectory.h): every frame's pose is kept relative to
+// a keyframe (the one it made, else the tracker's reference keyframe), so
+// TrajectoryEntry returns the past frames where their keyframes are now:
+// after local bundle adjustment and after a loop closure. The outcome of
+// Track is the pose as estimated at that frame.
 //
 // Not thread-safe: SlamSession serialises the calls (its camera mutex).
 #pragma once
@@ -55,6 +61,7 @@
 #include "libs/vslam/keyframe_policy.h"
 #include "libs/vslam/map_io.h"
 #include "libs/vslam/tracker.h"
+#include "services/slam/camera_trajectory.h"
 
 namespace signmap::slam_service {
 
@@ -109,14 +116,6 @@ struct CameraOutcome {
   int64_t keyframe_count = 0;
   int64_t relocalized_keyframe_id = 0;      // session id; 0 = none
   std::optional<LoopClosure> loop_closure;  // the frame's keyframe closed a loop
-};
-
-struct CameraTrajectoryEntry {
-  int64_t stamp_ns = 0;
-  Eigen::Isometry3d T_map_camera = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();
-  bool ok = false;        // tracked OK
-  bool keyframe = false;  // made a keyframe
 };
 
 // The visual map in `map`, with the session's ids, for map-service.
@@ -210,8 +209,15 @@ class CameraStream {
   // Records stored keyframes / points (by session id) so Export skips them.
   void MarkStored(const std::vector<int64_t>& keyframe_ids, const std::vector<int64_t>& point_ids);
 
-  const std::vector<CameraTrajectoryEntry>& trajectory() const { return trajectory_; }
-  const std::vector<int64_t>& keyframe_trajectory_index() const { return keyframe_entries_; }
+  // The trajectory: one entry per tracked frame (rejected ones excluded), in
+  // stamp order, at the current keyframe poses (see the file comment);
+  // `index` in [0, trajectory_size()).
+  int64_t trajectory_size() const { return trajectory_.size(); }
+  CameraTrajectoryEntry TrajectoryEntry(int64_t index) const;
+  // Indices of the entries that made a keyframe, ascending.
+  const std::vector<int64_t>& keyframe_trajectory_index() const {
+    return trajectory_.keyframe_index();
+  }
   std::optional<int64_t> last_stamp_ns() const { return last_stamp_ns_; }
   int64_t tracked_count() const { return tracked_count_; }
   CameraState state() const { return state_; }
@@ -230,6 +236,10 @@ class CameraStream {
   int64_t SessionKeyframeId(int64_t vslam_id) const;  // 0 when unknown
   // The tracker's closed-loop event in session ids and `map`.
   LoopClosure ToLoopClosure(const vslam::LoopClosureEvent& event) const;
+  // Records the frame of `out` (T_vmap_camera its pose in the tracker's
+  // frame) and anchors it and the frames of `new_keyframes` (vslam ids).
+  void AppendToTrajectory(const CameraOutcome& out, const Eigen::Isometry3d& T_vmap_camera,
+                          int64_t reference_keyframe, const std::vector<int64_t>& new_keyframes);
 
   CameraGeometry camera_;
   std::unique_ptr<vslam::VisualOdometry> vo_;
@@ -240,8 +250,8 @@ class CameraStream {
   bool localization_ = false;
   int64_t t0_ns_ = 0;
   std::optional<int64_t> last_stamp_ns_;
-  std::vector<CameraTrajectoryEntry> trajectory_;
-  std::vector<int64_t> keyframe_entries_;  // indices into trajectory_
+  KeyframeAnchoredTrajectory trajectory_{Eigen::Isometry3d::Identity()};  // mount set in Create*
+  int resets_seen_ = 0;                      // vo_->num_resets() at the last Track
   std::map<int64_t, int64_t> keyframe_ids_;  // vslam id → session id
   std::map<int64_t, int64_t> point_ids_;     // vslam id → session id
   int64_t next_point_id_ = 1;

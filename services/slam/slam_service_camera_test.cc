@@ -141,14 +141,35 @@ TEST_F(SlamServiceCameraTest, CameraLaserOdometryStreamOnHotel5MatchesTheTruth) 
   EXPECT_LT(yaw_max_deg, 3.0);
   EXPECT_GE(keyframe_events, 5);
 
-  // The camera trajectory equals the streamed results.
+  // The camera trajectory: the streamed frames, each pose where its keyframe
+  // is now (local BA refined them since; no loop on this drive), as close
+  // to the truth as streamed and near the streamed pose.
   v1::GetTrajectoryResponse trajectory = CameraTrajectory("sessions/hotel-camera");
   ASSERT_EQ(trajectory.poses_size(), static_cast<int>(samples.size()));
-  EXPECT_DOUBLE_EQ(trajectory.poses(first_ok).camera_pose().position().x_m(),
-                   samples[first_ok].result.camera_pose().position().x_m());
   int trajectory_keyframes = 0;
-  for (const v1::TrajectoryPose& p : trajectory.poses()) trajectory_keyframes += p.keyframe();
+  double trajectory_sum2 = 0, moved_max_m = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const v1::TrajectoryPose& p = trajectory.poses(static_cast<int>(i));
+    const v1::CameraResult& r = samples[i].result;
+    EXPECT_EQ(StampFromProto(p.stamp(), true, "stamp").value(),
+              StampFromProto(r.stamp(), true, "stamp").value());
+    trajectory_keyframes += p.keyframe();
+    const bool is_ok = r.tracking_status().state() == v1::TRACKING_STATE_OK;
+    EXPECT_EQ(p.matched(), is_ok) << "pose " << i;
+    if (!is_ok || static_cast<int>(i) < first_ok) continue;
+    const Eigen::Isometry3d T = Pose3FromProto(p.camera_pose(), "camera_pose").value();
+    trajectory_sum2 += (T.translation() - samples[i].truth.translation()).squaredNorm();
+    const Eigen::Isometry3d streamed = Pose3FromProto(r.camera_pose(), "camera_pose").value();
+    moved_max_m = std::max(moved_max_m, (T.translation() - streamed.translation()).norm());
+  }
+  const double trajectory_rmse = ok > 0 ? std::sqrt(trajectory_sum2 / ok) : 1e9;
+  std::printf(
+      "GetTrajectory (CAMERA): position error RMSE %.3f m (as streamed %.3f m); poses moved "
+      "at most %.3f m from the streamed ones\n",
+      trajectory_rmse, rmse, moved_max_m);
   EXPECT_GT(trajectory_keyframes, 0);
+  EXPECT_LT(trajectory_rmse, 0.10);
+  EXPECT_LT(moved_max_m, 0.10);
 
   // Place recognition: a frame seen earlier finds a keyframe near it.
   int recognized = 0, queried = 0;

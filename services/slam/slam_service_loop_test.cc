@@ -11,7 +11,10 @@
 //     close; the event's correction moved the keyframe towards the truth;
 //     GetSession counts it; the visual keyframes DeleteSession stores are
 //     closer to the truth than the same keyframes as the stream reported
-//     them (before the correction).
+//     them (before the correction). GetTrajectory (CAMERA) after the loop
+//     holds the corrected poses: the same frames and stamps as before it,
+//     closer to the truth than its answer just before the loop frame and
+//     than the poses as streamed, its keyframe poses the stored ones.
 //  2. A LOCALIZATION session with the same camera on the stored map drives
 //     the start of the lap again (another seed, its own odometry frame): it
 //     relocalizes, never reports a loop closure or a keyframe, and the
@@ -46,6 +49,9 @@ constexpr double kSpeedMS = 1.0;
 constexpr int kScanEveryFrames = 5;
 // LOCALIZATION: the first metres of the lap, seen by both laps.
 constexpr double kLocalizeToM = 6.0;
+// GetTrajectory is read after every frame from here on until the loop
+// closes (the last answer before the loop frame is the "before").
+constexpr double kTrajectoryBeforeLoopFromM = 65.0;
 
 double SecondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -135,6 +141,14 @@ TEST_F(SlamServiceLoopTest, MappingTheLoopClosesItAndStoresTheCorrectedMap) {
   std::set<int64_t> keyframe_ids;
   int frames = 0, ok = 0, lost_after_init = 0, after_loop = -1;
   std::vector<double> frame_time_s;  // camera frame written → its CameraResult read [s]
+  // The poses as streamed (CameraResult.camera_pose): every frame's stamp in
+  // order, the OK frames' poses, and those of the frames that made a keyframe.
+  std::vector<int64_t> streamed_stamps;
+  std::map<int64_t, Eigen::Isometry3d> streamed_ok, streamed_keyframes;
+  v1::GetTrajectoryResponse before_loop;  // GetTrajectory just before the loop frame
+  double before_loop_distance_m = -1;
+  int before_loop_calls = 0;
+  double before_loop_s = 0;  // wall time of those GetTrajectory calls
   bool initialized = false;
   {
     grpc::ClientContext context;
@@ -167,6 +181,10 @@ TEST_F(SlamServiceLoopTest, MappingTheLoopClosesItAndStoresTheCorrectedMap) {
       lost_after_init += initialized && r.tracking_status().state() == v1::TRACKING_STATE_LOST;
       for (const v1::VisualKeyframeEvent& e : r.keyframe_events())
         keyframe_ids.insert(e.keyframe_id());
+      const int64_t stamp = Stamp(r.stamp());
+      streamed_stamps.push_back(stamp);
+      if (is_ok) streamed_ok[stamp] = Pose(r.camera_pose());
+      if (r.keyframe_events_size() > 0) streamed_keyframes[stamp] = Pose(r.camera_pose());
       if (after_loop >= 0) ++after_loop;
       if (r.has_loop_closure()) {
         const v1::LoopClosureEvent& l = r.loop_closure();
@@ -206,6 +224,13 @@ TEST_F(SlamServiceLoopTest, MappingTheLoopClosesItAndStoresTheCorrectedMap) {
       const Sent sent{scan, f.distance_m, std::chrono::steady_clock::now()};
       ASSERT_TRUE(stream->Write(CameraMono8Request(t, f.grey)));
       ASSERT_TRUE(read_frame(sent));
+      if (loops.empty() && f.distance_m >= kTrajectoryBeforeLoopFromM) {
+        const auto t_call = std::chrono::steady_clock::now();
+        before_loop = CameraTrajectory("sessions/loop-map");
+        before_loop_s += SecondsSince(t_call);
+        ++before_loop_calls;
+        before_loop_distance_m = f.distance_m;
+      }
     }
     stream->WritesDone();
     v1::TrackResponse end;
@@ -261,21 +286,68 @@ TEST_F(SlamServiceLoopTest, MappingTheLoopClosesItAndStoresTheCorrectedMap) {
   EXPECT_EQ(GetSession("sessions/loop-map").loop_closure_count(),
             static_cast<int64_t>(loops.size()));
 
-  // The keyframes as the stream reported them (before any loop correction).
-  std::map<int64_t, Eigen::Isometry3d> reported;  // stamp → T_map_camera
-  {
-    v1::GetTrajectoryRequest request;
-    request.set_name("sessions/loop-map");
-    request.set_page_size(10000);
-    request.set_keyframes_only(true);
-    request.set_source(v1::TRAJECTORY_SOURCE_CAMERA);
-    v1::GetTrajectoryResponse response;
-    grpc::ClientContext context;
-    context.set_deadline(Deadline());
-    ASSERT_TRUE(stub_->GetTrajectory(&context, request, &response).ok());
-    for (const v1::TrajectoryPose& p : response.poses())
-      reported[Stamp(p.stamp())] = Pose(p.camera_pose());
+  // GetTrajectory after the loop: the same frames, corrected.
+  const v1::GetTrajectoryResponse trajectory_after_loop = CameraTrajectory("sessions/loop-map");
+  ASSERT_GT(before_loop.poses_size(), 0)
+      << "the loop closed before " << kTrajectoryBeforeLoopFromM << " m: no trajectory before it";
+  ASSERT_EQ(trajectory_after_loop.poses_size(), frames);
+  ASSERT_EQ(static_cast<int>(streamed_stamps.size()), frames);
+  ASSERT_LT(before_loop.poses_size(), trajectory_after_loop.poses_size());
+  for (int i = 0; i < trajectory_after_loop.poses_size(); ++i) {
+    ASSERT_EQ(Stamp(trajectory_after_loop.poses(i).stamp()), streamed_stamps[i]) << "pose " << i;
+    if (i < before_loop.poses_size()) {
+      ASSERT_EQ(Stamp(before_loop.poses(i).stamp()), streamed_stamps[i]) << "pose " << i;
+      EXPECT_EQ(before_loop.poses(i).matched(), trajectory_after_loop.poses(i).matched())
+          << "pose " << i;
+    }
   }
+  // Position RMSE against the truth over the frames tracked OK (as
+  // streamed), for the frames GetTrajectory held before the loop frame and
+  // for all of them; and over the last quarter of the drive.
+  const int64_t last_quarter =
+      truth.begin()->first + (truth.rbegin()->first - truth.begin()->first) * 3 / 4;
+  struct Rms {
+    double s2 = 0;
+    int n = 0;
+    void Add(const Eigen::Isometry3d& T, const Eigen::Isometry3d& truth) {
+      s2 += (T.translation() - truth.translation()).squaredNorm(), ++n;
+    }
+    double operator()() const { return std::sqrt(s2 / std::max(n, 1)); }
+  };
+  Rms streamed_all, after_all, streamed_prefix, before_prefix, after_prefix, streamed_late,
+      after_late;
+  std::map<int64_t, Eigen::Isometry3d> trajectory_after;  // stamp → T_map_camera
+  for (int i = 0; i < trajectory_after_loop.poses_size(); ++i) {
+    const int64_t t = streamed_stamps[i];
+    const Eigen::Isometry3d after = Pose(trajectory_after_loop.poses(i).camera_pose());
+    trajectory_after[t] = after;
+    if (!streamed_ok.count(t)) continue;
+    streamed_all.Add(streamed_ok[t], truth[t]);
+    after_all.Add(after, truth[t]);
+    if (t >= last_quarter) {
+      streamed_late.Add(streamed_ok[t], truth[t]);
+      after_late.Add(after, truth[t]);
+    }
+    if (i < before_loop.poses_size()) {
+      streamed_prefix.Add(streamed_ok[t], truth[t]);
+      before_prefix.Add(Pose(before_loop.poses(i).camera_pose()), truth[t]);
+      after_prefix.Add(after, truth[t]);
+    }
+  }
+  std::printf(
+      "camera trajectory vs truth, position RMSE over %d OK frames: GetTrajectory after the "
+      "loop %.3f m, as streamed %.3f m; the %d OK frames GetTrajectory held at %.1f m (the "
+      "frame before the loop): then %.3f m, after the loop %.3f m, as streamed %.3f m; last "
+      "quarter (%d frames): after the loop %.3f m, as streamed %.3f m; %d GetTrajectory calls "
+      "before the loop took %.2f s\n",
+      after_all.n, after_all(), streamed_all(), after_prefix.n, before_loop_distance_m,
+      before_prefix(), after_prefix(), streamed_prefix(), after_late.n, after_late(),
+      streamed_late(), before_loop_calls, before_loop_s);
+  ASSERT_GT(after_prefix.n, 600);
+  EXPECT_LT(after_prefix(), before_prefix());
+  EXPECT_LT(after_all(), streamed_all());
+  EXPECT_LT(after_late(), 0.8 * streamed_late());
+
   v1::DeleteSessionResponse deleted;
   {
     const grpc::Status s = Delete("sessions/loop-map", &deleted);
@@ -291,8 +363,6 @@ TEST_F(SlamServiceLoopTest, MappingTheLoopClosesItAndStoresTheCorrectedMap) {
   // drifted, next to the loop). No alignment: `map` is the simulator's
   // frame (the first keyframe is fixed).
   const std::vector<v1::Keyframe> keyframes_before = ListAllKeyframes();
-  const int64_t last_quarter =
-      truth.begin()->first + (truth.rbegin()->first - truth.begin()->first) * 3 / 4;
   struct Errors {
     double s2_stored = 0, s2_reported = 0, s2_odometry = 0, max_stored = 0, max_reported = 0;
     int n = 0;
@@ -312,19 +382,34 @@ TEST_F(SlamServiceLoopTest, MappingTheLoopClosesItAndStoresTheCorrectedMap) {
     }
   };
   Errors all, late;
+  int stored_not_in_trajectory = 0;
+  double trajectory_vs_stored_max_m = 0;  // GetTrajectory's keyframe poses vs the stored ones
   for (const v1::Keyframe& k : keyframes_before) {
     if (k.features_size() == 0) continue;  // a laser keyframe
     const int64_t t = Stamp(k.stamp());
-    if (!truth.count(t) || !reported.count(t)) continue;
+    if (trajectory_after.count(t)) {
+      trajectory_vs_stored_max_m =
+          std::max(trajectory_vs_stored_max_m,
+                   (trajectory_after[t].translation() - Pose(k.pose()).translation()).norm());
+    } else {
+      ++stored_not_in_trajectory;
+    }
+    if (!truth.count(t) || !streamed_keyframes.count(t)) continue;
     const Eigen::Vector3d p = truth[t].translation();
     const double es = (Pose(k.pose()).translation() - p).norm();
-    const double er = (reported[t].translation() - p).norm();
+    const double er = (streamed_keyframes[t].translation() - p).norm();
     const double eo = (odometry[t].translation() - p).norm();
     all.Add(es, er, eo);
     if (t >= last_quarter) late.Add(es, er, eo);
   }
   all.Print("whole drive");
   late.Print("last quarter");
+  std::printf(
+      "GetTrajectory after the loop at the stored keyframes' stamps: at most %.2g m from the "
+      "stored poses; %d stored keyframes without a trajectory pose\n",
+      trajectory_vs_stored_max_m, stored_not_in_trajectory);
+  EXPECT_EQ(stored_not_in_trajectory, 0);
+  EXPECT_LT(trajectory_vs_stored_max_m, 1e-6);
   ASSERT_GT(all.n, 50);
   ASSERT_GT(late.n, 10);
   EXPECT_LT(all.stored(), all.reported());

@@ -225,6 +225,9 @@ class SlamSession {
   absl::StatusOr<PlaceQueryResult> RecognizePlace(const cv::Mat& grey, int max_results,
                                                   double min_score) const;
   // Camera trajectory, paginated as Trajectory(); empty without a camera.
+  // The poses are the current estimates: past frames follow their
+  // keyframes when bundle adjustment or a loop closure moves them
+  // (camera_trajectory.h).
   std::vector<CameraTrajectoryEntry> CameraTrajectory(int64_t start, int64_t max,
                                                       bool keyframes_only, int64_t* next) const;
   // MAPPING with a camera: the visual map not stored yet, and the record of

@@ -12,7 +12,9 @@ void SlamSession::UpdateCameraSnapshot() {
   c.tracked = camera_->tracked_count();
   c.state = camera_->state();
   c.reason = camera_->reason();
-  if (!camera_->trajectory().empty()) c.T_map_camera = camera_->trajectory().back().T_map_camera;
+  if (camera_->trajectory_size() > 0) {
+    c.T_map_camera = camera_->TrajectoryEntry(camera_->trajectory_size() - 1).T_map_camera;
+  }
   c.keyframes = static_cast<int64_t>(camera_->num_keyframes());
   c.points = static_cast<int64_t>(camera_->num_points());
   c.stored_keyframes = camera_->stored_keyframe_count();
@@ -98,12 +100,12 @@ std::vector<CameraTrajectoryEntry> SlamSession::CameraTrajectory(int64_t start, 
   std::vector<CameraTrajectoryEntry> out;
   *next = -1;
   if (!camera_) return out;
-  const std::vector<CameraTrajectoryEntry>& all = camera_->trajectory();
   const std::vector<int64_t>& keys = camera_->keyframe_trajectory_index();
-  const int64_t total = static_cast<int64_t>(keyframes_only ? keys.size() : all.size());
+  const int64_t total =
+      keyframes_only ? static_cast<int64_t>(keys.size()) : camera_->trajectory_size();
   int64_t i = std::max<int64_t>(start, 0);
   for (; i < total && static_cast<int64_t>(out.size()) < max; ++i) {
-    out.push_back(all[keyframes_only ? keys[i] : i]);
+    out.push_back(camera_->TrajectoryEntry(keyframes_only ? keys[i] : i));
   }
   *next = i < total ? i : -1;
   return out;
