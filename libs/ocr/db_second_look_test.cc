@@ -16,6 +16,7 @@
 #include "gtest/gtest.h"
 #include "libs/eval/door_frames.h"
 #include "libs/ocr/db_detector.h"
+#include "libs/ocr/door_frame_test_util.h"
 #include "libs/ocr/model_paths.h"
 #include "libs/ocr/ppocr_recognizer.h"
 #include "libs/ocr/rectify.h"
@@ -23,13 +24,11 @@
 namespace signmap::ocr {
 namespace {
 
-// Axis-aligned IoU of two quads [px] (boxes of near-frontal plates).
-double BoxIoU4(const std::array<cv::Point2f, 4>& a, const std::array<cv::Point2f, 4>& b) {
-  const cv::Rect2f ra = cv::boundingRect(std::vector<cv::Point2f>(a.begin(), a.end()));
-  const cv::Rect2f rb = cv::boundingRect(std::vector<cv::Point2f>(b.begin(), b.end()));
-  const float inter = (ra & rb).area();
-  return inter / std::max(1e-6f, ra.area() + rb.area() - inter);
-}
+using testing::BestOnTargetLine;
+using testing::EvalDoorFrame;
+using testing::ExpectNoBoxOn;
+using testing::PaintOverPlate;
+using testing::ReadDigitsAsPipeline;
 
 class DbSecondLookFramesTest : public ::testing::Test {
  protected:
@@ -90,62 +89,6 @@ class DbSecondLookFramesTest : public ::testing::Test {
     EXPECT_TRUE(d.ok()) << d.status() << " (run scripts/setup.sh)";
     return d.ok() ? std::move(*d) : nullptr;
   }
-
-  // Frame `index` of the evaluation's door-area frames for `seed`
-  // (`signmap eval ocr --seed S`; a truncated set keeps frame indices).
-  // One generator per seed, kept for the test binary (Create builds the
-  // worlds' renderers, the dominant cost).
-  static eval::DoorFrame Frame(uint64_t seed, int index) {
-    static auto* generators = new std::map<uint64_t, std::unique_ptr<eval::DoorFrameGenerator>>();
-    std::unique_ptr<eval::DoorFrameGenerator>& gen = (*generators)[seed];
-    if (gen == nullptr) {
-      eval::DoorFrameOptions o;
-      o.seed = seed;
-      o.max_frames = 348;  // the evaluation's set (frame indices are kept)
-      absl::StatusOr<std::unique_ptr<eval::DoorFrameGenerator>> created =
-          eval::DoorFrameGenerator::Create(o);
-      EXPECT_TRUE(created.ok()) << created.status();
-      if (!created.ok()) return {};
-      gen = std::move(*created);
-    }
-    absl::StatusOr<eval::DoorFrame> f = gen->Render(index);
-    EXPECT_TRUE(f.ok()) << f.status();
-    return f.ok() ? *f : eval::DoorFrame{};
-  }
-
-  // The best-overlapping detection of the target's number line, or -1.
-  static int BestOnLine(const std::vector<TextRegion>& regions, const eval::DoorFrame& f,
-                        double* iou) {
-    int best = -1;
-    *iou = 0.0;
-    for (size_t k = 0; k < regions.size(); ++k) {
-      const double v = BoxIoU4(regions[k].quad_px, f.Target().line_quads.at(0));
-      if (v > *iou) {
-        *iou = v;
-        best = static_cast<int>(k);
-      }
-    }
-    return best;
-  }
-
-  static std::string ReadDigits(const eval::DoorFrame& f, const TextRegion& r) {
-    static const auto* rec = [] {
-      auto p = PpocrRecognizer::Create(ResolveModelDir());
-      EXPECT_TRUE(p.ok()) << p.status();
-      return p.ok() ? p->release() : nullptr;
-    }();
-    if (rec == nullptr) return "";
-    RectifyOptions ro;
-    ro.margin_ratio = 0.15f;  // the pipeline's default quiet zone
-    absl::StatusOr<cv::Mat> crop = RectifyQuad(f.bgr, r.quad_px, ro);
-    EXPECT_TRUE(crop.ok()) << crop.status();
-    if (!crop.ok()) return "";
-    RecognizeOptions opts;
-    opts.digits_only = true;
-    absl::StatusOr<RecognizedText> t = rec->Recognize(*crop, opts);
-    EXPECT_TRUE(t.ok()) << t.status();
-    return t.ok() ? t->text : "";
-  }
 };
 
 // Seed 2, frame 34: hotel5 plate 518, hard, 1.55 m away, text ~40x22 px.
@@ -153,7 +96,7 @@ class DbSecondLookFramesTest : public ::testing::Test {
 // merges the blurred border with the text; the stronger one (5) finds the
 // plate, and the second look reads it.
 TEST_F(DbSecondLookFramesTest, ReadsAFarBlurredPlateTheFormerCuesMissed) {
-  const eval::DoorFrame f = Frame(2, 34);
+  const eval::DoorFrame f = EvalDoorFrame(2, 34);
   ASSERT_EQ(f.Target().lines.at(0), "518");
   const DbDetector* former = Detector(/*former_cues=*/true);
   const DbDetector* now = Detector(/*former_cues=*/false);
@@ -162,11 +105,11 @@ TEST_F(DbSecondLookFramesTest, ReadsAFarBlurredPlateTheFormerCuesMissed) {
   absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
   ASSERT_TRUE(before.ok() && after.ok());
   double iou = 0;
-  EXPECT_LT(BestOnLine(*before, f, &iou), 0) << "the former cues found it: the test is stale";
-  const int k = BestOnLine(*after, f, &iou);
+  EXPECT_LT(BestOnTargetLine(*before, f, &iou), 0) << "the former cues found it: the test is stale";
+  const int k = BestOnTargetLine(*after, f, &iou);
   ASSERT_GE(k, 0) << "no box on the plate's number";
   EXPECT_GE(iou, 0.3);
-  EXPECT_EQ(ReadDigits(f, (*after)[k]), "518");
+  EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[k]), "518");
   EXPECT_LE(after->size(), before->size() + 1);
 }
 
@@ -174,7 +117,7 @@ TEST_F(DbSecondLookFramesTest, ReadsAFarBlurredPlateTheFormerCuesMissed) {
 // blurred number short ("51", 37 of the 70 px plate width); the plate cue
 // now looks again and the longer second-look line replaces the short box.
 TEST_F(DbSecondLookFramesTest, RereadsANumberCutShortInsideItsPlate) {
-  const eval::DoorFrame f = Frame(1, 202);
+  const eval::DoorFrame f = EvalDoorFrame(1, 202);
   ASSERT_EQ(f.Target().lines.at(0), "515");
   const DbDetector* former = Detector(/*former_cues=*/true);
   const DbDetector* now = Detector(/*former_cues=*/false);
@@ -183,32 +126,15 @@ TEST_F(DbSecondLookFramesTest, RereadsANumberCutShortInsideItsPlate) {
   absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
   ASSERT_TRUE(before.ok() && after.ok());
   double iou_before = 0, iou_after = 0;
-  const int kb = BestOnLine(*before, f, &iou_before);
-  const int ka = BestOnLine(*after, f, &iou_after);
+  const int kb = BestOnTargetLine(*before, f, &iou_before);
+  const int ka = BestOnTargetLine(*after, f, &iou_after);
   ASSERT_GE(kb, 0);
   ASSERT_GE(ka, 0);
-  EXPECT_NE(ReadDigits(f, (*before)[kb]), "515") << "the first pass reads it: the test is stale";
+  EXPECT_NE(ReadDigitsAsPipeline(f, (*before)[kb]), "515") << "the first pass reads it: the test is stale";
   EXPECT_GT(iou_after, iou_before);
-  EXPECT_EQ(ReadDigits(f, (*after)[ka]), "515");
+  EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[ka]), "515");
   // The short box is replaced, not kept beside the long one.
   EXPECT_EQ(after->size(), before->size());
-}
-
-// Paints the target plate of `f` over in the wall's colour (the mean of a
-// strip left of it) and returns the painted area [px].
-cv::Rect PaintOverPlate(eval::DoorFrame* f) {
-  const cv::Rect plate = cv::boundingRect(
-      std::vector<cv::Point2f>(f->Target().plate_quad.begin(), f->Target().plate_quad.end()));
-  const cv::Rect grown = cv::Rect(plate.x - 6, plate.y - 6, plate.width + 12, plate.height + 12) &
-                         cv::Rect(0, 0, f->bgr.cols, f->bgr.rows);
-  const cv::Rect strip = cv::Rect(grown.x - 20, grown.y, 14, grown.height) &
-                         cv::Rect(0, 0, f->bgr.cols, f->bgr.rows);
-  EXPECT_FALSE(strip.empty());
-  if (strip.empty()) return grown;
-  const cv::Scalar wall = cv::mean(f->bgr(strip));
-  f->bgr(grown).setTo(wall);
-  cv::GaussianBlur(f->bgr(grown), f->bgr(grown), cv::Size(5, 5), 0);
-  return grown;
 }
 
 // Frames with their plate painted over in the wall's colour: no cue fires
@@ -221,16 +147,12 @@ TEST_F(DbSecondLookFramesTest, AFrameWithoutItsPlateGainsNoBox) {
   ASSERT_TRUE(now);
   for (const auto& [seed, index] : {std::pair(2, 34), std::pair(1, 326), std::pair(1, 96),
                                     std::pair(3, 28), std::pair(3, 52), std::pair(3, 302)}) {
-    eval::DoorFrame f = Frame(seed, index);
-    const cv::Rect grown = PaintOverPlate(&f);
+    eval::DoorFrame f = EvalDoorFrame(seed, index);
+    const cv::Rect painted = PaintOverPlate(&f);
     absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
     ASSERT_TRUE(after.ok());
-    for (const TextRegion& r : *after) {
-      const cv::Rect2f b =
-          cv::boundingRect(std::vector<cv::Point2f>(r.quad_px.begin(), r.quad_px.end()));
-      EXPECT_LE((b & cv::Rect2f(grown)).area(), 0.2f * b.area())
-          << "seed " << seed << " frame " << index << ": a box on the blank wall: " << b;
-    }
+    ExpectNoBoxOn(*after, painted,
+                  "seed " + std::to_string(seed) + " frame " + std::to_string(index));
   }
 }
 
@@ -240,7 +162,7 @@ TEST_F(DbSecondLookFramesTest, AFrameWithoutItsPlateGainsNoBox) {
 // the plate; the plate is still a light rectangle on the wall holding one
 // ink line (FindLightPlates), and the ink fallback's box reads "519".
 TEST_F(DbSecondLookFramesTest, ReadsAPlateWhoseSideBordersBlurErased) {
-  const eval::DoorFrame f = Frame(1, 326);
+  const eval::DoorFrame f = EvalDoorFrame(1, 326);
   ASSERT_EQ(f.Target().lines.at(0), "519");
   const DbDetector* before_d = WithoutBlurCues();
   const DbDetector* now = Detector(/*former_cues=*/false);
@@ -249,11 +171,11 @@ TEST_F(DbSecondLookFramesTest, ReadsAPlateWhoseSideBordersBlurErased) {
   absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
   ASSERT_TRUE(before.ok() && after.ok());
   double iou = 0;
-  EXPECT_LT(BestOnLine(*before, f, &iou), 0) << "found without the blur cues: the test is stale";
-  const int k = BestOnLine(*after, f, &iou);
+  EXPECT_LT(BestOnTargetLine(*before, f, &iou), 0) << "found without the blur cues: the test is stale";
+  const int k = BestOnTargetLine(*after, f, &iou);
   ASSERT_GE(k, 0) << "no box on the plate's number";
   EXPECT_GE(iou, 0.3);
-  EXPECT_EQ(ReadDigits(f, (*after)[k]), "519");
+  EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[k]), "519");
   EXPECT_LE(after->size(), before->size() + 1);
 }
 
@@ -267,19 +189,19 @@ TEST_F(DbSecondLookFramesTest, InkFallbackReadsFarPlatesDbSeesNoTextOn) {
   const DbDetector* now = Detector(/*former_cues=*/false);
   ASSERT_TRUE(before_d && now);
   for (const auto& [index, number] : {std::pair(96, "520"), std::pair(128, "507")}) {
-    const eval::DoorFrame f = Frame(1, index);
+    const eval::DoorFrame f = EvalDoorFrame(1, index);
     ASSERT_EQ(f.Target().lines.at(0), number);
     absl::StatusOr<std::vector<TextRegion>> before = before_d->Detect(f.bgr);
     absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
     ASSERT_TRUE(before.ok() && after.ok());
     double iou = 0;
-    EXPECT_LT(BestOnLine(*before, f, &iou), 0)
+    EXPECT_LT(BestOnTargetLine(*before, f, &iou), 0)
         << "frame " << index << " found without the fallback: the test is stale";
-    const int k = BestOnLine(*after, f, &iou);
+    const int k = BestOnTargetLine(*after, f, &iou);
     ASSERT_GE(k, 0) << "frame " << index << ": no box on the plate's number";
     EXPECT_GE(iou, 0.3) << "frame " << index;
     if (index == 96) {
-      EXPECT_EQ(ReadDigits(f, (*after)[k]), number) << "frame " << index;
+      EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[k]), number) << "frame " << index;
     }
     EXPECT_LE(after->size(), before->size() + 1) << "frame " << index;
   }
@@ -296,19 +218,19 @@ TEST_F(DbSecondLookFramesTest, InkFallbackReadsAPlateBesideOtherText) {
   const DbDetector* now = Detector(/*former_cues=*/false);
   ASSERT_TRUE(before_d && now);
   for (const auto& [index, number] : {std::pair(28, "515"), std::pair(52, "527")}) {
-    const eval::DoorFrame f = Frame(3, index);
+    const eval::DoorFrame f = EvalDoorFrame(3, index);
     ASSERT_EQ(f.Target().lines.at(0), number);
     absl::StatusOr<std::vector<TextRegion>> before = before_d->Detect(f.bgr);
     absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
     ASSERT_TRUE(before.ok() && after.ok());
     double iou = 0;
-    EXPECT_LT(BestOnLine(*before, f, &iou), 0)
+    EXPECT_LT(BestOnTargetLine(*before, f, &iou), 0)
         << "frame " << index << " found without the change: the test is stale";
     EXPECT_FALSE(before->empty()) << "frame " << index << ": no other box, the test is stale";
-    const int k = BestOnLine(*after, f, &iou);
+    const int k = BestOnTargetLine(*after, f, &iou);
     ASSERT_GE(k, 0) << "frame " << index << ": no box on the plate's number";
     EXPECT_GE(iou, 0.5) << "frame " << index;
-    EXPECT_EQ(ReadDigits(f, (*after)[k]), number) << "frame " << index;
+    EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[k]), number) << "frame " << index;
     EXPECT_EQ(after->size(), before->size() + 1) << "frame " << index;
   }
 }
@@ -320,7 +242,7 @@ TEST_F(DbSecondLookFramesTest, InkFallbackReadsAPlateBesideOtherText) {
 // into spurs (a 38 x 63 px blob of rectangularity 0.56); the horizontal
 // opening removes them, and the light plate's ink line reads "507".
 TEST_F(DbSecondLookFramesTest, LightPlateWithWallSpecksAroundItIsRead) {
-  const eval::DoorFrame f = Frame(3, 302);
+  const eval::DoorFrame f = EvalDoorFrame(3, 302);
   ASSERT_EQ(f.Target().lines.at(0), "507");
   const DbDetector* before_d = BeforeFallbackBesideBoxes();
   const DbDetector* now = Detector(/*former_cues=*/false);
@@ -330,17 +252,17 @@ TEST_F(DbSecondLookFramesTest, LightPlateWithWallSpecksAroundItIsRead) {
   ASSERT_TRUE(before.ok() && after.ok());
   EXPECT_TRUE(before->empty()) << "found without the spur opening: the test is stale";
   double iou = 0;
-  const int k = BestOnLine(*after, f, &iou);
+  const int k = BestOnTargetLine(*after, f, &iou);
   ASSERT_GE(k, 0) << "no box on the plate's number";
   EXPECT_GE(iou, 0.5);
-  EXPECT_EQ(ReadDigits(f, (*after)[k]), "507");
+  EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[k]), "507");
   EXPECT_EQ(after->size(), 1u);
   // The light plate itself is the target plate.
   absl::StatusOr<std::vector<TextRegion>> lights =
       FindLightPlates(f.bgr, DbSecondLookOptions().light_plate);
   ASSERT_TRUE(lights.ok()) << lights.status();
   ASSERT_EQ(lights->size(), 1u);
-  EXPECT_GE(BoxIoU4((*lights)[0].quad_px, f.Target().plate_quad), 0.5);
+  EXPECT_GE(testing::BoxIoU((*lights)[0].quad_px, f.Target().plate_quad), 0.5);
 }
 
 // DetectWithStats reports the network passes a frame cost (profiling the
@@ -354,7 +276,7 @@ TEST_F(DbSecondLookFramesTest, StatsCountTheNetworkPassesOfAFrame) {
   const DbDetector* now = Detector(/*former_cues=*/false);
   ASSERT_TRUE(now);
   {
-    const eval::DoorFrame f = Frame(3, 0);
+    const eval::DoorFrame f = EvalDoorFrame(3, 0);
     ASSERT_EQ(f.Target().lines.at(0), "501");
     DbDetectStats stats;
     absl::StatusOr<std::vector<TextRegion>> with = now->DetectWithStats(f.bgr, &stats);
@@ -362,7 +284,7 @@ TEST_F(DbSecondLookFramesTest, StatsCountTheNetworkPassesOfAFrame) {
     ASSERT_TRUE(with.ok() && plain.ok());
     ASSERT_EQ(with->size(), plain->size());
     for (size_t k = 0; k < with->size(); ++k) {
-      EXPECT_GT(BoxIoU4((*with)[k].quad_px, (*plain)[k].quad_px), 0.99);
+      EXPECT_GT(testing::BoxIoU((*with)[k].quad_px, (*plain)[k].quad_px), 0.99);
     }
     EXPECT_EQ(stats.first_pass_inferences, 1);
     EXPECT_EQ(stats.first_pass_input_px, cv::Size(480, 352));
@@ -374,7 +296,7 @@ TEST_F(DbSecondLookFramesTest, StatsCountTheNetworkPassesOfAFrame) {
     EXPECT_GE(stats.total_ms, stats.first_pass_net_ms + stats.cues_ms);
   }
   {
-    const eval::DoorFrame f = Frame(3, 28);
+    const eval::DoorFrame f = EvalDoorFrame(3, 28);
     ASSERT_EQ(f.Target().lines.at(0), "515");
     DbDetectStats stats;
     absl::StatusOr<std::vector<TextRegion>> with = now->DetectWithStats(f.bgr, &stats);

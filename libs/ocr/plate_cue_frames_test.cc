@@ -15,6 +15,7 @@
 #include "gtest/gtest.h"
 #include "libs/eval/door_frames.h"
 #include "libs/ocr/db_detector.h"
+#include "libs/ocr/door_frame_test_util.h"
 #include "libs/ocr/model_paths.h"
 #include "libs/ocr/ppocr_recognizer.h"
 #include "libs/ocr/rectify.h"
@@ -22,18 +23,11 @@
 namespace signmap::ocr {
 namespace {
 
-using Quad4 = std::array<cv::Point2f, 4>;
-
-cv::Rect2f Bounds(const Quad4& q) {
-  return cv::boundingRect(std::vector<cv::Point2f>(q.begin(), q.end()));
-}
-
-// Axis-aligned IoU of two quads [px].
-double BoxIoU(const Quad4& a, const Quad4& b) {
-  const cv::Rect2f ra = Bounds(a), rb = Bounds(b);
-  const float inter = (ra & rb).area();
-  return inter / std::max(1e-6f, ra.area() + rb.area() - inter);
-}
+using testing::BestOnTargetLine;
+using testing::EvalDoorFrame;
+using testing::ExpectNoBoxOn;
+using testing::PaintOverPlate;
+using testing::ReadDigitsAsPipeline;
 
 class PlateCueFramesTest : public ::testing::Test {
  protected:
@@ -57,76 +51,21 @@ class PlateCueFramesTest : public ::testing::Test {
     return d;
   }
 
-  // Frame `index` of the evaluation's frames for `seed` (one generator per
-  // seed, kept for the binary: building the renderers dominates).
-  static eval::DoorFrame Frame(uint64_t seed, int index) {
-    static auto* generators = new std::map<uint64_t, std::unique_ptr<eval::DoorFrameGenerator>>();
-    std::unique_ptr<eval::DoorFrameGenerator>& gen = (*generators)[seed];
-    if (gen == nullptr) {
-      eval::DoorFrameOptions o;
-      o.seed = seed;
-      o.max_frames = 348;  // the evaluation's set
-      absl::StatusOr<std::unique_ptr<eval::DoorFrameGenerator>> created =
-          eval::DoorFrameGenerator::Create(o);
-      EXPECT_TRUE(created.ok()) << created.status();
-      if (!created.ok()) return {};
-      gen = std::move(*created);
-    }
-    absl::StatusOr<eval::DoorFrame> f = gen->Render(index);
-    EXPECT_TRUE(f.ok()) << f.status();
-    return f.ok() ? *f : eval::DoorFrame{};
-  }
-
-  // The detection that best overlaps the target's number line, or -1.
-  static int BestOnLine(const std::vector<TextRegion>& regions, const eval::DoorFrame& f,
-                        double* iou) {
-    int best = -1;
-    *iou = 0.0;
-    for (size_t k = 0; k < regions.size(); ++k) {
-      const double v = BoxIoU(regions[k].quad_px, f.Target().line_quads.at(0));
-      if (v > *iou) {
-        *iou = v;
-        best = static_cast<int>(k);
-      }
-    }
-    return best;
-  }
-
-  // PP-OCRv4 digits-only on the box, cut as the pipeline cuts it.
-  static std::string ReadDigits(const eval::DoorFrame& f, const TextRegion& r) {
-    static const auto* rec = [] {
-      auto p = PpocrRecognizer::Create(ResolveModelDir());
-      EXPECT_TRUE(p.ok()) << p.status();
-      return p.ok() ? p->release() : nullptr;
-    }();
-    if (rec == nullptr) return "";
-    RectifyOptions ro;
-    ro.margin_ratio = 0.15f;  // the pipeline's default quiet zone
-    absl::StatusOr<cv::Mat> crop = RectifyQuad(f.bgr, r.quad_px, ro);
-    EXPECT_TRUE(crop.ok()) << crop.status();
-    if (!crop.ok()) return "";
-    RecognizeOptions opts;
-    opts.digits_only = true;
-    absl::StatusOr<RecognizedText> t = rec->Recognize(*crop, opts);
-    EXPECT_TRUE(t.ok()) << t.status();
-    return t.ok() ? t->text : "";
-  }
-
   // `former` misses the target's number, the service boxes it (IoU >= 0.5
   // with the true line) and the box reads `number`; at most one box added.
   static void ExpectOnlyTheServiceReads(const DbDetector& former, uint64_t seed, int index,
                                         const std::string& number) {
-    const eval::DoorFrame f = Frame(seed, index);
+    const eval::DoorFrame f = EvalDoorFrame(seed, index);
     ASSERT_EQ(f.Target().lines.at(0), number);
     absl::StatusOr<std::vector<TextRegion>> before = former.Detect(f.bgr);
     absl::StatusOr<std::vector<TextRegion>> after = Service()->Detect(f.bgr);
     ASSERT_TRUE(before.ok() && after.ok());
     double iou = 0;
-    EXPECT_LT(BestOnLine(*before, f, &iou), 0) << "found without the change: the test is stale";
-    const int k = BestOnLine(*after, f, &iou);
+    EXPECT_LT(BestOnTargetLine(*before, f, &iou), 0) << "found without the change: the test is stale";
+    const int k = BestOnTargetLine(*after, f, &iou);
     ASSERT_GE(k, 0) << "no box on the plate's number";
     EXPECT_GE(iou, 0.5);
-    EXPECT_EQ(ReadDigits(f, (*after)[k]), number);
+    EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[k]), number);
     EXPECT_LE(after->size(), before->size() + 1);
   }
 };
@@ -149,22 +88,12 @@ TEST_F(PlateCueFramesTest, LightPlateWithLegsOfWallBelowIsRead) {
 TEST_F(PlateCueFramesTest, TheFrameWithoutItsPlateGainsNoBox) {
   ASSERT_TRUE(Service());
   for (const auto& [seed, index] : {std::pair(5, 332)}) {
-    eval::DoorFrame f = Frame(seed, index);
-    const cv::Rect plate = Bounds(f.Target().plate_quad);
-    const cv::Rect frame_rect(0, 0, f.bgr.cols, f.bgr.rows);
-    const cv::Rect grown =
-        cv::Rect(plate.x - 6, plate.y - 6, plate.width + 12, plate.height + 12) & frame_rect;
-    const cv::Rect strip = cv::Rect(grown.x - 20, grown.y, 14, grown.height) & frame_rect;
-    ASSERT_FALSE(strip.empty());
-    f.bgr(grown).setTo(cv::mean(f.bgr(strip)));
-    cv::GaussianBlur(f.bgr(grown), f.bgr(grown), cv::Size(5, 5), 0);
+    eval::DoorFrame f = EvalDoorFrame(seed, index);
+    const cv::Rect painted = PaintOverPlate(&f);
     absl::StatusOr<std::vector<TextRegion>> after = Service()->Detect(f.bgr);
     ASSERT_TRUE(after.ok());
-    for (const TextRegion& r : *after) {
-      const cv::Rect2f b = Bounds(r.quad_px);
-      EXPECT_LE((b & cv::Rect2f(grown)).area(), 0.2f * b.area())
-          << "seed " << seed << " frame " << index << ": a box on the blank wall: " << b;
-    }
+    ExpectNoBoxOn(*after, painted,
+                  "seed " + std::to_string(seed) + " frame " + std::to_string(index));
   }
 }
 
