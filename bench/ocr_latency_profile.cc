@@ -33,6 +33,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "libs/common/thread_cpu_time.h"
 #include "libs/eval/door_frames.h"
 #include "libs/ocr/db_detector.h"
 #include "libs/ocr/model_paths.h"
@@ -41,12 +42,6 @@
 
 namespace signmap::ocr {
 namespace {
-
-double ThreadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;

@@ -1,6 +1,6 @@
 signmap_cc_library(
   NAME common
-  HDRS status_macros.h sensor_types.h flag_map.h
+  HDRS status_macros.h sensor_types.h flag_map.h thread_cpu_time.h
   DEPS absl::status absl::statusor Eigen3::Eigen
 )
 

@@ -12,7 +12,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc dnn freetype)
 
 signmap_cc_library(
   NAME ocr
-  SRCS rectify.cc model_paths.cc db_detector.cc ppocr_recognizer.cc ctc_decode.cc
+  SRCS rectify.cc model_paths.cc db_detector.cc db_second_look.cc ppocr_recognizer.cc ctc_decode.cc
        detector_util.cc morph_detector.cc mser_detector.cc patch_features.cc patch_lr_model.cc
        patch_lr_detector.cc doorplate_detector.cc detector_registry.cc word_ink.cc
   HDRS text_types.h text_detector.h text_recognizer.h rectify.h model_paths.h db_detector.h

@@ -72,6 +72,30 @@ class DbSecondLookFramesTest : public ::testing::Test {
     return d;
   }
 
+  // An older and a newer detector on frame `f`: both sets of boxes, and the
+  // newer one's box on the target's number line (BestOnTargetLine).
+  struct OldNew {
+    std::vector<TextRegion> before, after;
+    bool found_before = false;  // the older detector had a box on the line
+    int k = -1;                 // index in `after` of the box on the line; -1: none
+    double iou = 0.0;           // its overlap with the line
+  };
+  static OldNew DetectOldNew(const DbDetector& older, const DbDetector& newer,
+                             const eval::DoorFrame& f) {
+    OldNew r;
+    absl::StatusOr<std::vector<TextRegion>> before = older.Detect(f.bgr);
+    absl::StatusOr<std::vector<TextRegion>> after = newer.Detect(f.bgr);
+    EXPECT_TRUE(before.ok()) << before.status();
+    EXPECT_TRUE(after.ok()) << after.status();
+    if (!before.ok() || !after.ok()) return r;
+    r.before = std::move(*before);
+    r.after = std::move(*after);
+    double before_iou = 0;
+    r.found_before = BestOnTargetLine(r.before, f, &before_iou) >= 0;
+    r.k = BestOnTargetLine(r.after, f, &r.iou);
+    return r;
+  }
+
   static std::unique_ptr<DbDetector> MakeDetector(bool former_cues, bool blur_cues = true) {
     DbDetectorOptions o;
     o.input_width_px = 480;
@@ -101,16 +125,12 @@ TEST_F(DbSecondLookFramesTest, ReadsAFarBlurredPlateTheFormerCuesMissed) {
   const DbDetector* former = Detector(/*former_cues=*/true);
   const DbDetector* now = Detector(/*former_cues=*/false);
   ASSERT_TRUE(former && now);
-  absl::StatusOr<std::vector<TextRegion>> before = former->Detect(f.bgr);
-  absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
-  ASSERT_TRUE(before.ok() && after.ok());
-  double iou = 0;
-  EXPECT_LT(BestOnTargetLine(*before, f, &iou), 0) << "the former cues found it: the test is stale";
-  const int k = BestOnTargetLine(*after, f, &iou);
-  ASSERT_GE(k, 0) << "no box on the plate's number";
-  EXPECT_GE(iou, 0.3);
-  EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[k]), "518");
-  EXPECT_LE(after->size(), before->size() + 1);
+  const OldNew r = DetectOldNew(*former, *now, f);
+  EXPECT_FALSE(r.found_before) << "the former cues found it: the test is stale";
+  ASSERT_GE(r.k, 0) << "no box on the plate's number";
+  EXPECT_GE(r.iou, 0.3);
+  EXPECT_EQ(ReadDigitsAsPipeline(f, r.after[r.k]), "518");
+  EXPECT_LE(r.after.size(), r.before.size() + 1);
 }
 
 // Seed 1, frame 202: hotel5 plate 515, hard. The first pass cuts the
@@ -167,16 +187,12 @@ TEST_F(DbSecondLookFramesTest, ReadsAPlateWhoseSideBordersBlurErased) {
   const DbDetector* before_d = WithoutBlurCues();
   const DbDetector* now = Detector(/*former_cues=*/false);
   ASSERT_TRUE(before_d && now);
-  absl::StatusOr<std::vector<TextRegion>> before = before_d->Detect(f.bgr);
-  absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
-  ASSERT_TRUE(before.ok() && after.ok());
-  double iou = 0;
-  EXPECT_LT(BestOnTargetLine(*before, f, &iou), 0) << "found without the blur cues: the test is stale";
-  const int k = BestOnTargetLine(*after, f, &iou);
-  ASSERT_GE(k, 0) << "no box on the plate's number";
-  EXPECT_GE(iou, 0.3);
-  EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[k]), "519");
-  EXPECT_LE(after->size(), before->size() + 1);
+  const OldNew r = DetectOldNew(*before_d, *now, f);
+  EXPECT_FALSE(r.found_before) << "found without the blur cues: the test is stale";
+  ASSERT_GE(r.k, 0) << "no box on the plate's number";
+  EXPECT_GE(r.iou, 0.3);
+  EXPECT_EQ(ReadDigitsAsPipeline(f, r.after[r.k]), "519");
+  EXPECT_LE(r.after.size(), r.before.size() + 1);
 }
 
 // Seed 1, frames 96 and 128: hotel5 plates 520 and 507, hard, ~1.5 m away,
@@ -191,19 +207,15 @@ TEST_F(DbSecondLookFramesTest, InkFallbackReadsFarPlatesDbSeesNoTextOn) {
   for (const auto& [index, number] : {std::pair(96, "520"), std::pair(128, "507")}) {
     const eval::DoorFrame f = EvalDoorFrame(1, index);
     ASSERT_EQ(f.Target().lines.at(0), number);
-    absl::StatusOr<std::vector<TextRegion>> before = before_d->Detect(f.bgr);
-    absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
-    ASSERT_TRUE(before.ok() && after.ok());
-    double iou = 0;
-    EXPECT_LT(BestOnTargetLine(*before, f, &iou), 0)
+    const OldNew r = DetectOldNew(*before_d, *now, f);
+    EXPECT_FALSE(r.found_before)
         << "frame " << index << " found without the fallback: the test is stale";
-    const int k = BestOnTargetLine(*after, f, &iou);
-    ASSERT_GE(k, 0) << "frame " << index << ": no box on the plate's number";
-    EXPECT_GE(iou, 0.3) << "frame " << index;
+    ASSERT_GE(r.k, 0) << "frame " << index << ": no box on the plate's number";
+    EXPECT_GE(r.iou, 0.3) << "frame " << index;
     if (index == 96) {
-      EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[k]), number) << "frame " << index;
+      EXPECT_EQ(ReadDigitsAsPipeline(f, r.after[r.k]), number) << "frame " << index;
     }
-    EXPECT_LE(after->size(), before->size() + 1) << "frame " << index;
+    EXPECT_LE(r.after.size(), r.before.size() + 1) << "frame " << index;
   }
 }
 
@@ -220,18 +232,14 @@ TEST_F(DbSecondLookFramesTest, InkFallbackReadsAPlateBesideOtherText) {
   for (const auto& [index, number] : {std::pair(28, "515"), std::pair(52, "527")}) {
     const eval::DoorFrame f = EvalDoorFrame(3, index);
     ASSERT_EQ(f.Target().lines.at(0), number);
-    absl::StatusOr<std::vector<TextRegion>> before = before_d->Detect(f.bgr);
-    absl::StatusOr<std::vector<TextRegion>> after = now->Detect(f.bgr);
-    ASSERT_TRUE(before.ok() && after.ok());
-    double iou = 0;
-    EXPECT_LT(BestOnTargetLine(*before, f, &iou), 0)
+    const OldNew r = DetectOldNew(*before_d, *now, f);
+    EXPECT_FALSE(r.found_before)
         << "frame " << index << " found without the change: the test is stale";
-    EXPECT_FALSE(before->empty()) << "frame " << index << ": no other box, the test is stale";
-    const int k = BestOnTargetLine(*after, f, &iou);
-    ASSERT_GE(k, 0) << "frame " << index << ": no box on the plate's number";
-    EXPECT_GE(iou, 0.5) << "frame " << index;
-    EXPECT_EQ(ReadDigitsAsPipeline(f, (*after)[k]), number) << "frame " << index;
-    EXPECT_EQ(after->size(), before->size() + 1) << "frame " << index;
+    EXPECT_FALSE(r.before.empty()) << "frame " << index << ": no other box, the test is stale";
+    ASSERT_GE(r.k, 0) << "frame " << index << ": no box on the plate's number";
+    EXPECT_GE(r.iou, 0.5) << "frame " << index;
+    EXPECT_EQ(ReadDigitsAsPipeline(f, r.after[r.k]), number) << "frame " << index;
+    EXPECT_EQ(r.after.size(), r.before.size() + 1) << "frame " << index;
   }
 }
 

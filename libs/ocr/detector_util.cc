@@ -78,6 +78,17 @@ void SortReadingOrder(std::vector<TextRegion>* regions) {
   });
 }
 
+cv::Rect2f RegionBounds(const TextRegion& region) {
+  float x0 = region.quad_px[0].x, x1 = x0, y0 = region.quad_px[0].y, y1 = y0;
+  for (const cv::Point2f& p : region.quad_px) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
 float BoxIoU(const cv::Rect2f& a, const cv::Rect2f& b) {
   const float inter = (a & b).area();
   const float uni = a.area() + b.area() - inter;

@@ -54,6 +54,9 @@ std::vector<int> NonMaxSuppression(const std::vector<cv::Rect2f>& boxes,
                                    const std::vector<float>& scores, float max_overlap,
                                    bool over_smaller = false);
 
+// Axis-aligned bounds of a region's quad [px] (exact, not rounded to pixels).
+cv::Rect2f RegionBounds(const TextRegion& region);
+
 // Intersection over union of two axis-aligned boxes (0 when both are empty).
 float BoxIoU(const cv::Rect2f& a, const cv::Rect2f& b);
 

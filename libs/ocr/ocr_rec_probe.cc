@@ -37,6 +37,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "libs/common/thread_cpu_time.h"
 #include "libs/eval/door_frames.h"
 #include "libs/ocr/model_paths.h"
 #include "libs/ocr/ocr_engines.h"
@@ -47,12 +48,6 @@
 
 namespace signmap::ocr {
 namespace {
-
-double ThreadCpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
 
 double QuadIoU(const Quad& a, const Quad& b) {
   const cv::Rect2f ra = cv::boundingRect(std::vector<cv::Point2f>(a.begin(), a.end()));

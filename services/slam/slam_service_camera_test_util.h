@@ -55,4 +55,13 @@ inline v1::TrackRequest CameraPngRequest(int64_t stamp_ns, const cv::Mat& grey) 
   return CameraRequest(stamp_ns, PngImage(grey));
 }
 
+// Serialised keyframes and points: "the stored map is unchanged" compares these.
+inline std::string Fingerprint(const std::vector<v1::Keyframe>& keyframes,
+                               const std::vector<v1::MapPoint>& points) {
+  std::string out;
+  for (const v1::Keyframe& k : keyframes) out += k.SerializeAsString();
+  for (const v1::MapPoint& p : points) out += p.SerializeAsString();
+  return out;
+}
+
 }  // namespace signmap::slam_service::testing

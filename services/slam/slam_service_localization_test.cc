@@ -79,15 +79,6 @@ class SlamServiceLocalizationTest : public SlamServiceTest {
   }
 };
 
-// Serialised keyframes and points: "the stored map is unchanged" compares these.
-std::string Fingerprint(const std::vector<v1::Keyframe>& keyframes,
-                        const std::vector<v1::MapPoint>& points) {
-  std::string out;
-  for (const v1::Keyframe& k : keyframes) out += k.SerializeAsString();
-  for (const v1::MapPoint& p : points) out += p.SerializeAsString();
-  return out;
-}
-
 TEST_F(SlamServiceLocalizationTest, LocalizationTracksTheStoredVisualMapWithoutChangingIt) {
   if (vocabulary_ == nullptr) GTEST_SKIP() << "no simulator vocabulary (SIGNMAP_SOURCE_DIR)";
   vslam::SimDriveOptions drive_options;

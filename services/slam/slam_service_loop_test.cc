@@ -110,14 +110,6 @@ class SlamServiceLoopTest : public SlamServiceTest {
   static Eigen::Isometry3d Pose(const v1::Pose3& p) { return Pose3FromProto(p, "pose").value(); }
 };
 
-std::string Fingerprint(const std::vector<v1::Keyframe>& keyframes,
-                        const std::vector<v1::MapPoint>& points) {
-  std::string out;
-  for (const v1::Keyframe& k : keyframes) out += k.SerializeAsString();
-  for (const v1::MapPoint& p : points) out += p.SerializeAsString();
-  return out;
-}
-
 TEST_F(SlamServiceLoopTest, MappingTheLoopClosesItAndStoresTheCorrectedMap) {
   if (vocabulary_ == nullptr) GTEST_SKIP() << "no simulator vocabulary (SIGNMAP_SOURCE_DIR)";
   const auto t_start = std::chrono::steady_clock::now();
