@@ -113,6 +113,8 @@ int CmdOcr(const std::vector<std::string>& argv, std::ostream& out, std::ostream
   out << absl::StrFormat("median per frame: DB+Tesseract %.0f ms CPU (%.0f wall), DB+PP-OCR %.0f ms CPU (%.0f wall)\n",
                          s->median_frame_cpu_ms_tesseract, s->median_frame_ms_tesseract,
                          s->median_frame_cpu_ms_ppocr, s->median_frame_ms_ppocr);
+  out << absl::StrFormat("median per frame, the service's read alone (JPEG + DB + PP-OCR): %.0f ms CPU (%.0f wall)\n",
+                         s->median_service_read_cpu_ms, s->median_service_read_ms);
   for (const std::string& n : s->notes) out << "note: " << n << "\n";
   return kExitOk;
 }

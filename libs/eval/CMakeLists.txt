@@ -6,7 +6,7 @@ signmap_cc_library(
   NAME eval
   SRCS door_frames.cc eval_metrics.cc tesseract_cli.cc ocr_eval.cc
        ocr_eval_common.cc ocr_eval_detection.cc ocr_eval_recognition.cc ocr_eval_frames.cc
-       ocr_eval_real.cc ocr_eval_overlays.cc ocr_eval_report.cc ocr_eval_report_tables.cc
+       ocr_eval_latency.cc ocr_eval_real.cc ocr_eval_overlays.cc ocr_eval_report.cc ocr_eval_report_tables.cc
   HDRS door_frames.h eval_metrics.h tesseract_cli.h ocr_eval.h
   DEPS signmap::sim signmap::ocr signmap::ocr_tesseract signmap::ocr_pipeline signmap::text
        signmap::datasets absl::status absl::statusor absl::strings absl::str_format

@@ -4,11 +4,13 @@
 // ocr_dnn_test; fails with the set-up hint when they are missing).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "libs/eval/door_frames.h"
 #include "libs/eval/eval_metrics.h"
@@ -277,7 +279,7 @@ TEST(TesseractCliTest, ReadsABatchInOrder) {
 
 TEST(OcrEvaluationTest, SmallRunWritesTheReport) {
   const std::string model_dir = ocr::ResolveModelDir();
-  if (!ocr::ValidateModelDir(model_dir, ocr::PpocrModelFiles({160, 320, 640})).ok()) {
+  if (!ocr::ValidateModelDir(model_dir, ocr::PpocrModelFiles(ocr::PpocrDefaultRecWidths())).ok()) {
     FAIL() << "PP-OCR models missing in " << model_dir << ": run scripts/setup.sh";
   }
   OcrEvalOptions o;
@@ -307,6 +309,16 @@ TEST(OcrEvaluationTest, SmallRunWritesTheReport) {
   }
   EXPECT_TRUE(s->room_number_accuracy.count("e2e_ppocr"));
   EXPECT_TRUE(s->room_number_accuracy.count("e2e_tesseract"));
+  // The latency pass re-read every frame with the service's read alone, and
+  // on the 3 easy-to-hard hotel5 frames read as many numbers as the frame
+  // loop's DB + PP-OCR (the same engines; only the JPEG round trip differs).
+  EXPECT_GT(s->median_service_read_cpu_ms, 0.0);
+  EXPECT_GT(s->median_service_read_ms, 0.0);
+  EXPECT_NE(md.find("the service's read alone, hotel5 frames"), std::string::npos) << md;
+  const std::string read_count =
+      absl::StrCat("read ", static_cast<int>(std::lround(3 * s->room_number_accuracy["e2e_ppocr"])),
+                   " of 3 room numbers exactly");
+  EXPECT_NE(md.find(read_count), std::string::npos) << read_count << "\n" << md;
   EXPECT_GE(s->overlay_paths.size(), 3u);
   for (const std::string& p : s->overlay_paths) EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / p)) << p;
   EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / "frames.tsv"));

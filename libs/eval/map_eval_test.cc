@@ -197,7 +197,7 @@ constexpr int kMinHits = 7;
 // medium difficulty, 3 Hz (see the comments at the assertions).
 TEST(MapEvaluationTest, ShortHotel5RunReadsAndPlacesTheRoomNumbers) {
   const std::string model_dir = ocr::ResolveModelDir();
-  const absl::Status models = ocr::ValidateModelDir(model_dir, ocr::PpocrModelFiles({160, 320, 640}));
+  const absl::Status models = ocr::ValidateModelDir(model_dir, ocr::PpocrModelFiles(ocr::PpocrDefaultRecWidths()));
   ASSERT_TRUE(models.ok()) << models << " (run scripts/setup.sh)";
   MapEvalOptions o;
   o.out_dir = (std::filesystem::path(::testing::TempDir()) / "eval_map_test").string();

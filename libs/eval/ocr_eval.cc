@@ -89,6 +89,7 @@ absl::StatusOr<OcrEvalSummary> RunOcrEvaluation(const OcrEvalOptions& options) {
   if (absl::Status s = RunSimFrames(*engines, gen, scratch, log, t_start, &tallies, &cli, &summary); !s.ok()) {
     return s;
   }
+  if (absl::Status s = RunServiceReadPass(*engines, gen, log, &tallies); !s.ok()) return s;
   if (engines->cli) {
     if (absl::Status s = RunCliBaselines(gen, cli, scratch, log, &tallies, &notes); !s.ok()) return s;
   }

@@ -113,6 +113,11 @@ struct OcrEvalSummary {
   double median_frame_ms_tesseract = 0.0;  // DB + Tesseract
   double median_frame_cpu_ms_ppocr = 0.0;      // the same in thread CPU time
   double median_frame_cpu_ms_tesseract = 0.0;
+  // The service's read alone (decode a JPEG + ReadSigns with DB + PP-OCR,
+  // one frame after another, nothing else in between): the latency goal's
+  // measure. Thread CPU / wall time per door-area frame [ms], all frames.
+  double median_service_read_cpu_ms = 0.0;
+  double median_service_read_ms = 0.0;
   std::vector<std::string> overlay_paths;
   std::vector<std::string> notes;  // skipped parts, warnings
 };

@@ -17,12 +17,6 @@ double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-double ThreadCpuMs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
-
 std::string Pct(double x) { return absl::StrFormat("%.1f %%", 100.0 * x); }
 std::string F1d(double x) { return absl::StrFormat("%.1f", x); }
 std::string F2d(double x) { return absl::StrFormat("%.2f", x); }

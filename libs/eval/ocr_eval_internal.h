@@ -27,6 +27,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
+#include "libs/common/thread_cpu_time.h"
 #include "libs/eval/door_frames.h"
 #include "libs/eval/eval_metrics.h"
 #include "libs/eval/ocr_eval.h"
@@ -44,10 +45,9 @@ using ocr::Quad;
 
 // ---- Formatting and small helpers (ocr_eval_common.cc) -------------------
 double MsSince(Clock::time_point t0);
-// CPU time of the calling thread [ms]: with one OpenCV thread and
-// OMP_THREAD_LIMIT=1 all OCR work runs on it, so this is the cost on one
-// core even when the machine is shared (wall time then is not).
-double ThreadCpuMs();
+// ThreadCpuMs() (libs/common/thread_cpu_time.h): with one OpenCV thread and
+// OMP_THREAD_LIMIT=1 all OCR work runs on the calling thread, so its CPU
+// time is the cost on one core even when the machine is shared.
 std::string Pct(double x);  // "12.3 %"
 std::string F1d(double x);
 std::string F2d(double x);
@@ -158,6 +158,9 @@ struct SimTallies {
   std::map<std::string, int> misses;
   std::vector<FrameRecord> records;
   std::map<std::string, double> cli_ms_per_image;
+  // The service's read alone (ocr_eval_latency.cc): hotel5 room-number
+  // frames (n, read exactly).
+  std::pair<int, int> service_read_hotel5{0, 0};
 };
 
 // Inputs of the tesseract CLI baselines, written during the frame loop.
@@ -237,6 +240,14 @@ absl::Status RunSimFrames(const EvalEngines& engines, const DoorFrameGenerator& 
 absl::Status RunCliBaselines(const DoorFrameGenerator& gen, const CliInputs& cli,
                              const fs::path& scratch, const Logger& log, SimTallies* tallies,
                              std::vector<std::string>* notes);
+
+// ---- The service's read alone (ocr_eval_latency.cc) ------------------------
+// Every frame again: JPEG q85, decoded and read by the pipeline's ReadSigns
+// with the service's options, nothing else in between; fills
+// stage_ms/stage_cpu "service_read" and "service_read_<world>" and
+// service_read_hotel5.
+absl::Status RunServiceReadPass(const EvalEngines& engines, const DoorFrameGenerator& gen,
+                                const Logger& log, SimTallies* tallies);
 
 // ---- Real data (ocr_eval_real.cc) --------------------------------------------
 struct CropSet {

@@ -218,6 +218,8 @@ void AppendLatency(const ReportContext& c, SimTallies& t, OcrEvalSummary* summar
   summary->median_frame_ms_tesseract = Median(t.stage_ms["frame_tesseract"]);
   summary->median_frame_cpu_ms_ppocr = Median(t.stage_cpu["frame_ppocr"]);
   summary->median_frame_cpu_ms_tesseract = Median(t.stage_cpu["frame_tesseract"]);
+  summary->median_service_read_ms = Median(t.stage_ms["service_read"]);
+  summary->median_service_read_cpu_ms = Median(t.stage_cpu["service_read"]);
   Table table{{"stage (one thread)", "median wall ms", "p90 wall ms", "median CPU ms", "p90 CPU ms", "samples"}, {}};
   const std::vector<std::pair<std::string, std::string>> stages = {
       {"render", "render a frame (simulator, not part of OCR)"},
@@ -227,7 +229,10 @@ void AppendLatency(const ReportContext& c, SimTallies& t, OcrEvalSummary* summar
       {"frame_tesseract", "door-area frame total: DB + Tesseract"},
       {"frame_ppocr", "door-area frame total: DB + PP-OCRv4"},
       {"crop_tesseract", "one true line crop: Tesseract"},
-      {"crop_ppocr", "one true line crop: PP-OCRv4"}};
+      {"crop_ppocr", "one true line crop: PP-OCRv4"},
+      {"service_read", "**the service's read alone**: JPEG decode + ReadSigns (DB + PP-OCRv4), all frames"},
+      {"service_read_hotel5", "the service's read alone, hotel5 frames"},
+      {"service_read_office", "the service's read alone, office frames"}};
   for (const auto& [key, lab] : stages) {
     const std::vector<double>& v = t.stage_ms[key];
     const std::vector<double>& cpu = t.stage_cpu[key];
@@ -238,8 +243,9 @@ void AppendLatency(const ReportContext& c, SimTallies& t, OcrEvalSummary* summar
     table.rows.push_back({absl::StrCat("baseline tesseract CLI ", key, " (batch wall time / images)"), F1d(ms), "—",
                           "—", "—", "—"});
   }
-  const double best = std::min(summary->median_frame_ms_ppocr, summary->median_frame_ms_tesseract);
-  const double best_cpu = std::min(summary->median_frame_cpu_ms_ppocr, summary->median_frame_cpu_ms_tesseract);
+  const double cpu = summary->median_service_read_cpu_ms;
+  const double wall = summary->median_service_read_ms;
+  const auto [n_read, n_ok] = t.service_read_hotel5;
   double load[3] = {0, 0, 0};
   const bool have_load = getloadavg(load, 3) == 3;
   absl::StrAppend(md, "## Per-stage latency\n\n",
@@ -249,13 +255,18 @@ void AppendLatency(const ReportContext& c, SimTallies& t, OcrEvalSummary* summar
                   have_load ? absl::StrFormat(" (load average %.1f / %.1f / %.1f on %d cores at the end of the run)",
                                               load[0], load[1], load[2], cv::getNumberOfCPUs())
                             : "",
-                  ".\n\n", table.Render(),
-                  "\nGoal (issue 3): median ≤ 150 ms per door-area frame on one core: CPU time ",
-                  best_cpu <= 150 ? "**met**" : "**not met**", " (DB + Tesseract ",
-                  F1d(summary->median_frame_cpu_ms_tesseract), " ms, DB + PP-OCRv4 ",
-                  F1d(summary->median_frame_cpu_ms_ppocr), " ms); wall time ", best <= 150 ? "met" : "not met",
-                  " (", F1d(summary->median_frame_ms_tesseract), " / ", F1d(summary->median_frame_ms_ppocr),
-                  " ms).\n\n");
+                  ". The first rows come from the frame loop, where the service's read is interleaved "
+                  "with Tesseract, the true-crop reads and the other detectors, and DB and recognition "
+                  "are timed as separate calls. The rows \"the service's read alone\" come from a second pass over the same frames that runs only what one "
+                  "ReadSigns call runs on a worker (the frame JPEG-encoded at quality 85 as a robot sends "
+                  "it, decoded, DB, PP-OCRv4 digits-only on room-number plates; no gRPC transport); on "
+                  "its hotel5 frames it read ", n_ok, " of ", n_read, " room numbers exactly.\n\n",
+                  table.Render(),
+                  "\nGoal (issue 3): median ≤ 150 ms per door-area frame on one core, the service's read "
+                  "alone: CPU time ", cpu <= 150 ? "**met**" : "**not met**", " (", F1d(cpu),
+                  " ms over all frames); wall time ", wall <= 150 ? "met" : "not met", " (", F1d(wall),
+                  " ms). Interleaved in the frame loop: DB + PP-OCRv4 ", F1d(summary->median_frame_cpu_ms_ppocr),
+                  " ms CPU, DB + Tesseract ", F1d(summary->median_frame_cpu_ms_tesseract), " ms.\n\n");
 }
 
 }  // namespace

@@ -13,8 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
 #include "libs/eval/door_frames.h"
+#include "libs/ocr/door_frame_test_util.h"
 #include "libs/ocr/model_paths.h"
 #include "libs/ocr/ocr_engines.h"
 #include "libs/ocr/ocr_pipeline.h"
@@ -29,21 +31,28 @@ class DigitRecognitionFramesTest : public ::testing::Test {
   // The pipeline of the service (PP-OCR, default rectification and
   // re-reads), with the digit look-alikes folded or not. Created once per
   // test binary (loading the networks costs ~0.5 s).
-  static const OcrPipeline* Pipeline(bool fold, bool stretch = true) {
-    static const OcrPipeline* folded = MakePipeline(true, true).release();
-    static const OcrPipeline* plain = MakePipeline(false, true).release();
-    static const OcrPipeline* unstretched = MakePipeline(true, false).release();
+  //   wide_nets: only the 160/320/640 recognizer networks (the service's
+  //     widths until 2026-12-14), on which a short number is read with ~40 %
+  //     grey padding; recorded cases of the fold need them.
+  static const OcrPipeline* Pipeline(bool fold, bool stretch = true, bool wide_nets = false) {
+    static const OcrPipeline* folded = MakePipeline(true, true, false).release();
+    static const OcrPipeline* plain = MakePipeline(false, true, false).release();
+    static const OcrPipeline* unstretched = MakePipeline(true, false, false).release();
+    static const OcrPipeline* folded_wide = MakePipeline(true, true, true).release();
+    static const OcrPipeline* plain_wide = MakePipeline(false, true, true).release();
+    if (wide_nets) return fold ? folded_wide : plain_wide;
     if (!stretch) return unstretched;
     return fold ? folded : plain;
   }
 
   // stretch: PipelineOptions::reread_horizontal_stretches as default, or none.
-  static std::unique_ptr<OcrPipeline> MakePipeline(bool fold, bool stretch) {
+  static std::unique_ptr<OcrPipeline> MakePipeline(bool fold, bool stretch, bool wide_nets) {
     EngineSetOptions eo;
     eo.model_dir = ResolveModelDir();
     eo.detectors = {"morph"};  // unused: the regions are given
     eo.recognizers = {"ppocr"};
     eo.ppocr.decode.fold_digit_lookalikes = fold;
+    if (wide_nets) eo.ppocr.model_widths_px = {160, 320, 640};
     absl::StatusOr<OcrEngines> engines = CreateEngines(eo);
     EXPECT_TRUE(engines.ok()) << engines.status() << " (run scripts/setup.sh)";
     if (!engines.ok()) return nullptr;
@@ -56,29 +65,17 @@ class DigitRecognitionFramesTest : public ::testing::Test {
     return p.ok() ? std::move(*p) : nullptr;
   }
 
-  // Frame `index` of the evaluation's door-area frames for `seed` (a
-  // truncated set keeps frame indices).
-  static eval::DoorFrame Frame(uint64_t seed, int index) {
-    eval::DoorFrameOptions o;
-    o.seed = seed;
-    o.max_frames = index + 1;
-    absl::StatusOr<std::unique_ptr<eval::DoorFrameGenerator>> gen =
-        eval::DoorFrameGenerator::Create(o);
-    EXPECT_TRUE(gen.ok()) << gen.status();
-    absl::StatusOr<eval::DoorFrame> f = (*gen)->Render(index);
-    EXPECT_TRUE(f.ok()) << f.status();
-    return *f;
-  }
-
   // Digits-only read of the target's number line (its true quad).
-  static std::string ReadNumber(const eval::DoorFrame& f, bool fold, bool stretch = true) {
+  static std::string ReadNumber(const eval::DoorFrame& f, bool fold, bool stretch = true,
+                                bool wide_nets = false) {
     if (f.Target().line_quads.empty()) return "<no quad>";
-    return ReadQuad(f, f.Target().line_quads[0], fold, stretch).text;
+    return ReadQuad(f, f.Target().line_quads[0], fold, stretch, wide_nets).text;
   }
 
   // Digits-only read of `quad` (full-image pixels).
-  static Line ReadQuad(const eval::DoorFrame& f, const Quad& quad, bool fold, bool stretch) {
-    const OcrPipeline* p = Pipeline(fold, stretch);
+  static Line ReadQuad(const eval::DoorFrame& f, const Quad& quad, bool fold, bool stretch,
+                       bool wide_nets = false) {
+    const OcrPipeline* p = Pipeline(fold, stretch, wide_nets);
     Line error;
     error.text = "<no pipeline>";
     if (p == nullptr) return error;
@@ -92,12 +89,15 @@ class DigitRecognitionFramesTest : public ::testing::Test {
 };
 
 // Seed 1, frame 96: hotel5 plate 520, hard, 1.45 m away at 27 deg, the
-// number ~40x20 px and blurred. At the 5, PP-OCR gives "3" 0.37, "S" 0.30,
-// "5" 0.22: the plain digit argmax read "320".
+// number ~40x20 px and blurred. On the 160 px network, at the 5 PP-OCR gives
+// "3" 0.37, "S" 0.30, "5" 0.22: the plain digit argmax read "320". (The
+// service's narrower 96 px network reads this crop right without the fold.)
 TEST_F(DigitRecognitionFramesTest, ReadsABlurredFiveSplitBetweenSAndFive) {
-  const eval::DoorFrame f = Frame(1, 96);
+  const eval::DoorFrame f = testing::EvalDoorFrame(1, 96);
   ASSERT_EQ(f.Target().lines.at(0), "520");
-  EXPECT_NE(ReadNumber(f, /*fold=*/false), "520") << "read without the fold: the test is stale";
+  EXPECT_NE(ReadNumber(f, /*fold=*/false, /*stretch=*/true, /*wide_nets=*/true), "520")
+      << "read without the fold: the test is stale";
+  EXPECT_EQ(ReadNumber(f, /*fold=*/true, /*stretch=*/true, /*wide_nets=*/true), "520");
   EXPECT_EQ(ReadNumber(f, /*fold=*/true), "520");
 }
 
@@ -122,6 +122,32 @@ TEST_F(DigitRecognitionFramesTest, FirstFramesOfEveryDifficultyStillRead) {
   EXPECT_GE(total, 10);
 }
 
+// The service's recognizer networks (kPpocrDefaultRecWidths: a short
+// number goes to the 96 or 128 px network instead of the 160 px one, less
+// grey padding) read at least as many room numbers on the true number lines
+// of seed 1's first 120 frames (hotel5: all three difficulties) as the
+// 160/320/640 set did, and all but at most one.
+TEST_F(DigitRecognitionFramesTest, NarrowNetworksReadAsManyNumbersAsTheWideOnes) {
+  int total = 0, narrow_ok = 0, wide_ok = 0;
+  std::string misses;
+  for (int i = 0; i < 120; ++i) {
+    const eval::DoorFrame f = testing::EvalDoorFrame(1, i);
+    if (f.spec.world != "hotel5") continue;
+    const std::string& number = f.Target().lines.at(0);
+    ++total;
+    const std::string narrow = ReadNumber(f, /*fold=*/true);
+    const std::string wide = ReadNumber(f, /*fold=*/true, /*stretch=*/true, /*wide_nets=*/true);
+    narrow_ok += narrow == number;
+    wide_ok += wide == number;
+    if (narrow != number) {
+      absl::StrAppend(&misses, " frame ", i, ": ", narrow, " for ", number, " (wide: ", wide, ");");
+    }
+  }
+  EXPECT_GE(total, 50);
+  EXPECT_GE(narrow_ok, wide_ok) << misses;
+  EXPECT_GE(narrow_ok, total - 1) << misses;
+}
+
 // The DB boxes the service's detector (480x352 + second look) gave on two
 // hard hotel5 numbers, recorded so that these tests do not move with the
 // detector [px, TL TR BR BL].
@@ -138,7 +164,7 @@ const Quad kSeed2Frame288DbBox = {cv::Point2f(302.8f, 201.7f), cv::Point2f(346.8
 // gives each digit more CTC steps; its read is kept when it is the most
 // confident one.
 TEST_F(DigitRecognitionFramesTest, StretchedRereadReadsAMotionBlurredNumber) {
-  const eval::DoorFrame f = Frame(3, 234);
+  const eval::DoorFrame f = testing::EvalDoorFrame(3, 234);
   ASSERT_EQ(f.Target().lines.at(0), "502");
   EXPECT_NE(ReadQuad(f, kSeed3Frame234DbBox, true, /*stretch=*/false).text, "502")
       << "read without the stretched re-reads: the test is stale";
@@ -154,7 +180,7 @@ TEST_F(DigitRecognitionFramesTest, StretchedRereadReadsAMotionBlurredNumber) {
 }
 
 TEST_F(DigitRecognitionFramesTest, StretchedRereadReadsTheLastDigitOfABlurredNumber) {
-  const eval::DoorFrame f = Frame(2, 288);
+  const eval::DoorFrame f = testing::EvalDoorFrame(2, 288);
   ASSERT_EQ(f.Target().lines.at(0), "529");
   EXPECT_NE(ReadQuad(f, kSeed2Frame288DbBox, true, /*stretch=*/false).text, "529")
       << "read without the stretched re-reads: the test is stale";

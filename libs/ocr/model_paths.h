@@ -10,6 +10,7 @@
 // only; safe to call from any thread (as long as nobody calls setenv).
 #pragma once
 
+#include <iterator>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,8 +24,14 @@ namespace signmap::ocr {
 inline constexpr std::string_view kPpocrDetModelFile = "ppocr_det_v4.onnx";
 inline constexpr std::string_view kPpocrKeysFile = "ppocr_keys_v1.txt";
 inline constexpr std::string_view kModelManifestFile = "manifest.txt";
-// Recognizer widths converted by default (fetch_models.sh).
-inline constexpr int kPpocrDefaultRecWidths[] = {160, 320, 640};
+// Recognizer widths converted by default (fetch_models.sh) and loaded by
+// default (PpocrRecognizerOptions). Narrow networks for short lines: a room
+// number resized to 48 px height is ~70-96 px wide, and the recognizer's cost
+// grows with its input width (the grey padding is computed too).
+inline constexpr int kPpocrDefaultRecWidths[] = {96, 128, 160, 192, 240, 320, 480, 640};
+inline std::vector<int> PpocrDefaultRecWidths() {
+  return {std::begin(kPpocrDefaultRecWidths), std::end(kPpocrDefaultRecWidths)};
+}
 
 // "ppocr_rec_v4_w<width>.onnx": the recognizer for 48 x width crops.
 std::string PpocrRecModelFile(int width_px);
