@@ -99,6 +99,28 @@ TEST_F(OcrDnnTest, DetectorHandlesOtherFrameSizesAndRotations) {
   }
 }
 
+// The converted detector declares a 1x3x352x480 input, a shape hint for
+// OpenCV's importer (tools/ocr_models/convert_ppocr.py); networks of other
+// input sizes must still run and find both plate lines.
+TEST_F(OcrDnnTest, DetectorRunsAtOtherNetworkInputSizes) {
+  const auto scene = RenderDoorplateScene(/*rotation_deg=*/4.0);
+  for (const cv::Size size : {cv::Size(480, 352), cv::Size(640, 480), cv::Size(800, 608)}) {
+    DbDetectorOptions options;
+    options.input_width_px = size.width;
+    options.input_height_px = size.height;
+    auto detector = DbDetector::Create(JoinModelPath(ResolveModelDir(), kPpocrDetModelFile),
+                                       options);
+    ASSERT_TRUE(detector.ok()) << detector.status();
+    EXPECT_EQ((*detector)->input_size(), size);
+    auto regions = (*detector)->Detect(scene.bgr);
+    ASSERT_TRUE(regions.ok()) << regions.status();
+    for (const auto& line : scene.lines) {
+      EXPECT_GE(BestMatch(*regions, line.quad_px).second, 0.6)
+          << "\"" << line.text << "\" with a " << size.width << "x" << size.height << " network";
+    }
+  }
+}
+
 TEST_F(OcrDnnTest, DetectAndRecognizeReadsExactStrings) {
   const auto scene = RenderDoorplateScene(/*rotation_deg=*/4.0);
   auto regions = detector_->Detect(scene.bgr);
