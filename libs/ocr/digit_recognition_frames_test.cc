@@ -13,7 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "absl/strings/str_cat.h"
 #include "gtest/gtest.h"
 #include "libs/eval/door_frames.h"
 #include "libs/ocr/door_frame_test_util.h"
@@ -31,28 +30,21 @@ class DigitRecognitionFramesTest : public ::testing::Test {
   // The pipeline of the service (PP-OCR, default rectification and
   // re-reads), with the digit look-alikes folded or not. Created once per
   // test binary (loading the networks costs ~0.5 s).
-  //   wide_nets: only the 160/320/640 recognizer networks (the service's
-  //     widths until 2026-12-14), on which a short number is read with ~40 %
-  //     grey padding; recorded cases of the fold need them.
-  static const OcrPipeline* Pipeline(bool fold, bool stretch = true, bool wide_nets = false) {
-    static const OcrPipeline* folded = MakePipeline(true, true, false).release();
-    static const OcrPipeline* plain = MakePipeline(false, true, false).release();
-    static const OcrPipeline* unstretched = MakePipeline(true, false, false).release();
-    static const OcrPipeline* folded_wide = MakePipeline(true, true, true).release();
-    static const OcrPipeline* plain_wide = MakePipeline(false, true, true).release();
-    if (wide_nets) return fold ? folded_wide : plain_wide;
+  static const OcrPipeline* Pipeline(bool fold, bool stretch = true) {
+    static const OcrPipeline* folded = MakePipeline(true, true).release();
+    static const OcrPipeline* plain = MakePipeline(false, true).release();
+    static const OcrPipeline* unstretched = MakePipeline(true, false).release();
     if (!stretch) return unstretched;
     return fold ? folded : plain;
   }
 
   // stretch: PipelineOptions::reread_horizontal_stretches as default, or none.
-  static std::unique_ptr<OcrPipeline> MakePipeline(bool fold, bool stretch, bool wide_nets) {
+  static std::unique_ptr<OcrPipeline> MakePipeline(bool fold, bool stretch) {
     EngineSetOptions eo;
     eo.model_dir = ResolveModelDir();
     eo.detectors = {"morph"};  // unused: the regions are given
     eo.recognizers = {"ppocr"};
     eo.ppocr.decode.fold_digit_lookalikes = fold;
-    if (wide_nets) eo.ppocr.model_widths_px = {160, 320, 640};
     absl::StatusOr<OcrEngines> engines = CreateEngines(eo);
     EXPECT_TRUE(engines.ok()) << engines.status() << " (run scripts/setup.sh)";
     if (!engines.ok()) return nullptr;
@@ -66,16 +58,14 @@ class DigitRecognitionFramesTest : public ::testing::Test {
   }
 
   // Digits-only read of the target's number line (its true quad).
-  static std::string ReadNumber(const eval::DoorFrame& f, bool fold, bool stretch = true,
-                                bool wide_nets = false) {
+  static std::string ReadNumber(const eval::DoorFrame& f, bool fold, bool stretch = true) {
     if (f.Target().line_quads.empty()) return "<no quad>";
-    return ReadQuad(f, f.Target().line_quads[0], fold, stretch, wide_nets).text;
+    return ReadQuad(f, f.Target().line_quads[0], fold, stretch).text;
   }
 
   // Digits-only read of `quad` (full-image pixels).
-  static Line ReadQuad(const eval::DoorFrame& f, const Quad& quad, bool fold, bool stretch,
-                       bool wide_nets = false) {
-    const OcrPipeline* p = Pipeline(fold, stretch, wide_nets);
+  static Line ReadQuad(const eval::DoorFrame& f, const Quad& quad, bool fold, bool stretch) {
+    const OcrPipeline* p = Pipeline(fold, stretch);
     Line error;
     error.text = "<no pipeline>";
     if (p == nullptr) return error;
@@ -89,15 +79,12 @@ class DigitRecognitionFramesTest : public ::testing::Test {
 };
 
 // Seed 1, frame 96: hotel5 plate 520, hard, 1.45 m away at 27 deg, the
-// number ~40x20 px and blurred. On the 160 px network, at the 5 PP-OCR gives
-// "3" 0.37, "S" 0.30, "5" 0.22: the plain digit argmax read "320". (The
-// service's narrower 96 px network reads this crop right without the fold.)
+// number ~40x20 px and blurred. At the 5, PP-OCR gives "3" 0.37, "S" 0.30,
+// "5" 0.22: the plain digit argmax read "320".
 TEST_F(DigitRecognitionFramesTest, ReadsABlurredFiveSplitBetweenSAndFive) {
   const eval::DoorFrame f = testing::EvalDoorFrame(1, 96);
   ASSERT_EQ(f.Target().lines.at(0), "520");
-  EXPECT_NE(ReadNumber(f, /*fold=*/false, /*stretch=*/true, /*wide_nets=*/true), "520")
-      << "read without the fold: the test is stale";
-  EXPECT_EQ(ReadNumber(f, /*fold=*/true, /*stretch=*/true, /*wide_nets=*/true), "520");
+  EXPECT_NE(ReadNumber(f, /*fold=*/false), "520") << "read without the fold: the test is stale";
   EXPECT_EQ(ReadNumber(f, /*fold=*/true), "520");
 }
 
@@ -120,32 +107,6 @@ TEST_F(DigitRecognitionFramesTest, FirstFramesOfEveryDifficultyStillRead) {
                                           << eval::DifficultyName(f->spec.difficulty) << ")";
   }
   EXPECT_GE(total, 10);
-}
-
-// The service's recognizer networks (kPpocrDefaultRecWidths: a short
-// number goes to the 96 or 128 px network instead of the 160 px one, less
-// grey padding) read at least as many room numbers on the true number lines
-// of seed 1's first 120 frames (hotel5: all three difficulties) as the
-// 160/320/640 set did, and all but at most one.
-TEST_F(DigitRecognitionFramesTest, NarrowNetworksReadAsManyNumbersAsTheWideOnes) {
-  int total = 0, narrow_ok = 0, wide_ok = 0;
-  std::string misses;
-  for (int i = 0; i < 120; ++i) {
-    const eval::DoorFrame f = testing::EvalDoorFrame(1, i);
-    if (f.spec.world != "hotel5") continue;
-    const std::string& number = f.Target().lines.at(0);
-    ++total;
-    const std::string narrow = ReadNumber(f, /*fold=*/true);
-    const std::string wide = ReadNumber(f, /*fold=*/true, /*stretch=*/true, /*wide_nets=*/true);
-    narrow_ok += narrow == number;
-    wide_ok += wide == number;
-    if (narrow != number) {
-      absl::StrAppend(&misses, " frame ", i, ": ", narrow, " for ", number, " (wide: ", wide, ");");
-    }
-  }
-  EXPECT_GE(total, 50);
-  EXPECT_GE(narrow_ok, wide_ok) << misses;
-  EXPECT_GE(narrow_ok, total - 1) << misses;
 }
 
 // The DB boxes the service's detector (480x352 + second look) gave on two

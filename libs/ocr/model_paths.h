@@ -25,10 +25,14 @@ inline constexpr std::string_view kPpocrDetModelFile = "ppocr_det_v4.onnx";
 inline constexpr std::string_view kPpocrKeysFile = "ppocr_keys_v1.txt";
 inline constexpr std::string_view kModelManifestFile = "manifest.txt";
 // Recognizer widths converted by default (fetch_models.sh) and loaded by
-// default (PpocrRecognizerOptions). Narrow networks for short lines: a room
-// number resized to 48 px height is ~70-96 px wide, and the recognizer's cost
-// grows with its input width (the grey padding is computed too).
-inline constexpr int kPpocrDefaultRecWidths[] = {96, 128, 160, 192, 240, 320, 480, 640};
+// default (PpocrRecognizerOptions). A crop goes to the narrowest network that
+// holds it resized to 48 px height, so names and mid-length lines use the
+// 192 and 240 px networks (they went to 320 before). None is narrower than
+// 160: on a 96-128 px canvas (little grey padding after the crop) short
+// blurred room numbers lost their first digit ("59" for 519, "29" for 529)
+// and hotel5 frames read exactly fell to 98.3 % on 2 of 6 seeds
+// (docs/ocr-service.md, 2026-12-14).
+inline constexpr int kPpocrDefaultRecWidths[] = {160, 192, 240, 320, 480, 640};
 inline std::vector<int> PpocrDefaultRecWidths() {
   return {std::begin(kPpocrDefaultRecWidths), std::end(kPpocrDefaultRecWidths)};
 }

@@ -1,6 +1,7 @@
 // The PP-OCRv4 detector and recognizer on rendered doorplates. These tests
 // need the converted models (scripts/setup.sh) and FAIL without them: CI runs
 // scripts/setup.sh first, so missing models are a set-up defect, not a skip.
+#include <cmath>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -179,6 +180,31 @@ TEST_F(OcrDnnTest, LongLinesUseTheWidestNetwork) {
   auto read = recognizer_->Recognize(crop, {});
   ASSERT_TRUE(read.ok());
   EXPECT_THAT(read->text, HasSubstr("Room"));
+}
+
+// Every line goes to the narrowest default network that holds it resized
+// to 48 px height (PpocrDefaultRecWidths), and reads the same there.
+TEST_F(OcrDnnTest, EachLineUsesTheNarrowestNetworkThatHoldsIt) {
+  const std::vector<int> widths = PpocrDefaultRecWidths();
+  for (const std::string text : {"512", "Room 512", "Dr. Anna Weber", "Prof. Dr. Klaus Huber"}) {
+    const cv::Mat crop = RenderLineCrop(text);
+    const int resized = static_cast<int>(std::ceil(48.0 * crop.cols / crop.rows));
+    int expected = widths.back();
+    for (int w : widths) {
+      if (w >= resized) {
+        expected = w;
+        break;
+      }
+    }
+    PpocrRecognizer::CanvasLayout layout;
+    auto probs = recognizer_->ClassProbabilities(crop, &layout);
+    ASSERT_TRUE(probs.ok()) << probs.status();
+    EXPECT_EQ(layout.canvas_width_px, expected) << text << " (" << resized << " px)";
+    EXPECT_EQ(probs->rows, expected / 8) << text;
+    auto read = recognizer_->Recognize(crop, {});
+    ASSERT_TRUE(read.ok()) << read.status();
+    EXPECT_EQ(read->text, text);
+  }
 }
 
 TEST_F(OcrDnnTest, BadInputsAreInvalidArgumentNotCrashes) {

@@ -50,10 +50,8 @@ struct PpocrRecognizerOptions {
   // by fetch_models.sh); each a multiple of 8. More widths cost memory and
   // load time (~12 MB, ~0.15 s each) and save inference time on short lines;
   // a crop resized to 48 px height is rarely wider than 640 (13:1).
-  // Default: kPpocrDefaultRecWidths (96 ... 640, 8 networks). On the 348
-  // door-area frames of seed 5 (bench/ocr_latency_profile) they cut the
-  // median recognition time per frame from 43 to 28 ms against {160, 320,
-  // 640}, with the same reads (one more hotel5 number right).
+  // Default: kPpocrDefaultRecWidths (160 ... 640, 6 networks; why none is
+  // narrower: model_paths.h).
   std::vector<int> model_widths_px = PpocrDefaultRecWidths();
   CtcDecodeOptions decode;
   // Crops with a side longer than this are rejected (INVALID_ARGUMENT).
