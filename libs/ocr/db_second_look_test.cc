@@ -96,6 +96,19 @@ class DbSecondLookFramesTest : public ::testing::Test {
     return r;
   }
 
+  // The check of a frame the change repaired: the older detector had no box
+  // on the number line (else `stale` explains the failure), the newer one has
+  // one overlapping it by at least 0.3 that reads `number`, and it added at
+  // most one box.
+  static void ExpectRepaired(const OldNew& r, const eval::DoorFrame& f, const std::string& number,
+                             const std::string& stale) {
+    EXPECT_FALSE(r.found_before) << stale;
+    ASSERT_GE(r.k, 0) << "no box on the plate's number";
+    EXPECT_GE(r.iou, 0.3);
+    EXPECT_EQ(ReadDigitsAsPipeline(f, r.after[r.k]), number);
+    EXPECT_LE(r.after.size(), r.before.size() + 1);
+  }
+
   static std::unique_ptr<DbDetector> MakeDetector(bool former_cues, bool blur_cues = true) {
     DbDetectorOptions o;
     o.input_width_px = 480;
@@ -125,12 +138,8 @@ TEST_F(DbSecondLookFramesTest, ReadsAFarBlurredPlateTheFormerCuesMissed) {
   const DbDetector* former = Detector(/*former_cues=*/true);
   const DbDetector* now = Detector(/*former_cues=*/false);
   ASSERT_TRUE(former && now);
-  const OldNew r = DetectOldNew(*former, *now, f);
-  EXPECT_FALSE(r.found_before) << "the former cues found it: the test is stale";
-  ASSERT_GE(r.k, 0) << "no box on the plate's number";
-  EXPECT_GE(r.iou, 0.3);
-  EXPECT_EQ(ReadDigitsAsPipeline(f, r.after[r.k]), "518");
-  EXPECT_LE(r.after.size(), r.before.size() + 1);
+  ExpectRepaired(DetectOldNew(*former, *now, f), f, "518",
+                 "the former cues found it: the test is stale");
 }
 
 // Seed 1, frame 202: hotel5 plate 515, hard. The first pass cuts the
@@ -187,12 +196,8 @@ TEST_F(DbSecondLookFramesTest, ReadsAPlateWhoseSideBordersBlurErased) {
   const DbDetector* before_d = WithoutBlurCues();
   const DbDetector* now = Detector(/*former_cues=*/false);
   ASSERT_TRUE(before_d && now);
-  const OldNew r = DetectOldNew(*before_d, *now, f);
-  EXPECT_FALSE(r.found_before) << "found without the blur cues: the test is stale";
-  ASSERT_GE(r.k, 0) << "no box on the plate's number";
-  EXPECT_GE(r.iou, 0.3);
-  EXPECT_EQ(ReadDigitsAsPipeline(f, r.after[r.k]), "519");
-  EXPECT_LE(r.after.size(), r.before.size() + 1);
+  ExpectRepaired(DetectOldNew(*before_d, *now, f), f, "519",
+                 "found without the blur cues: the test is stale");
 }
 
 // Seed 1, frames 96 and 128: hotel5 plates 520 and 507, hard, ~1.5 m away,

@@ -287,19 +287,28 @@ absl::StatusOr<std::vector<std::optional<Line>>> OcrPipeline::ReadLines(
     const cv::Mat& bgr, const std::vector<Quad>& quads, const TextRecognizer& recognizer,
     bool digits_only, const StopCheck& stop, bool fail_on_bad, size_t* bad_index) const {
   std::vector<std::optional<Line>> lines(quads.size());
+  // A line that fails with INVALID_ARGUMENT (a degenerate quad or crop) is
+  // skipped, not fatal for the frame, unless fail_on_bad (then its index goes
+  // to *bad_index); any other error fails the call. Sets *skip for a skipped
+  // line and returns the error to fail with, else OK.
+  const auto triage = [&](const absl::Status& s, size_t i, bool* skip) {
+    *skip = false;
+    if (s.ok() || s.code() != absl::StatusCode::kInvalidArgument) return s;
+    if (!fail_on_bad) {
+      *skip = true;
+      return absl::OkStatus();
+    }
+    if (bad_index != nullptr) *bad_index = i;
+    return s;
+  };
+  bool skip = false;
   const bool gate = digits_only && options_.reread_only_without_confident_line;
   if (!gate) {
     for (size_t i = 0; i < quads.size(); ++i) {
       if (absl::Status s = CheckStop(stop); !s.ok()) return s;
       absl::StatusOr<Line> line = ReadLine(bgr, quads[i], recognizer, digits_only);
-      if (!line.ok() && line.status().code() == absl::StatusCode::kInvalidArgument) {
-        if (fail_on_bad) {
-          if (bad_index != nullptr) *bad_index = i;
-          return line.status();
-        }
-        continue;  // a degenerate detection is skipped, not fatal for the frame
-      }
-      if (!line.ok()) return line.status();
+      if (absl::Status s = triage(line.status(), i, &skip); !s.ok()) return s;
+      if (skip) continue;
       lines[i] = std::move(*line);
     }
     return lines;
@@ -310,14 +319,8 @@ absl::StatusOr<std::vector<std::optional<Line>>> OcrPipeline::ReadLines(
   for (size_t i = 0; i < quads.size(); ++i) {
     if (absl::Status s = CheckStop(stop); !s.ok()) return s;
     absl::StatusOr<PendingLine> line = FirstRead(bgr, quads[i], recognizer, digits_only);
-    if (!line.ok() && line.status().code() == absl::StatusCode::kInvalidArgument) {
-      if (fail_on_bad) {
-        if (bad_index != nullptr) *bad_index = i;
-        return line.status();
-      }
-      continue;
-    }
-    if (!line.ok()) return line.status();
+    if (absl::Status s = triage(line.status(), i, &skip); !s.ok()) return s;
+    if (skip) continue;
     any_confident |= !line->read.text.empty() &&
                      line->read.confidence >= options_.reread_below_confidence;
     pending[i] = std::move(*line);

@@ -71,6 +71,18 @@ TEST(ScaleWindowTest, BadOptionsAreInvalidArgument) {
             absl::StatusCode::kNotFound);
 }
 
+// The drive kept the odometry's scale: no frame lost, no reset, a keyframe
+// path (est_m) within 0.2 % of the truth's (truth_m > 20 m) and an SE(3) ATE
+// at most the odometry's.
+void ExpectKeepsTheOdometryScale(const SlamEvalResult& r, double est_m, double truth_m) {
+  EXPECT_EQ(r.lost_frames, 0);
+  EXPECT_EQ(r.resets, 0);
+  ASSERT_GT(truth_m, 20.0);
+  EXPECT_LT(std::abs(est_m / truth_m - 1.0), 0.002);
+  EXPECT_EQ(r.ate_alignment, "SE(3)");
+  EXPECT_LE(r.ate_rmse_m, r.odometry_ate_rmse_m);
+}
+
 // office, first 25 m (two corners), 0.5 m/s. Measured (2026-12-13, seed 1):
 // without the scale window (scale_window_period = 0) the keyframe path was
 // 0.35 % short (24.903 m against 24.991 m) and the SE(3) ATE 0.047 m against
@@ -85,12 +97,7 @@ TEST(ScaleWindowTest, OfficeKeepsTheOdometryScale) {
   std::printf("%s\nkeyframe path %.3f m, truth %.3f m (ratio %.4f)\n",
               FormatSlamEval("office 320x240, 600 features, 25 m", *r).c_str(), est_m, truth_m,
               est_m / truth_m);
-  EXPECT_EQ(r->lost_frames, 0);
-  EXPECT_EQ(r->resets, 0);
-  ASSERT_GT(truth_m, 20.0);
-  EXPECT_LT(std::abs(est_m / truth_m - 1.0), 0.002);
-  EXPECT_EQ(r->ate_alignment, "SE(3)");
-  EXPECT_LE(r->ate_rmse_m, r->odometry_ate_rmse_m);
+  ExpectKeepsTheOdometryScale(*r, est_m, truth_m);
 }
 
 // Frames whose scale window ran (synchronous) or was merged (deferred): the
@@ -121,12 +128,7 @@ TEST(ScaleWindowTest, DeferredOfficeKeepsTheOdometryScale) {
               FormatSlamEval("office 320x240, 600 features, 25 m, deferred", *r).c_str(), est_m,
               truth_m, est_m / truth_m, WindowFrames(*r));
   EXPECT_GE(WindowFrames(*r), 5);
-  EXPECT_EQ(r->lost_frames, 0);
-  EXPECT_EQ(r->resets, 0);
-  ASSERT_GT(truth_m, 20.0);
-  EXPECT_LT(std::abs(est_m / truth_m - 1.0), 0.002);
-  EXPECT_EQ(r->ate_alignment, "SE(3)");
-  EXPECT_LE(r->ate_rmse_m, r->odometry_ate_rmse_m);
+  ExpectKeepsTheOdometryScale(*r, est_m, truth_m);
 }
 
 // The merge point is counted in keyframes, not in time: two runs of the same
